@@ -60,9 +60,15 @@ impl Jwl {
     /// c² = ∂p/∂ρ|_e + (p/ρ²) ∂p/∂e|_ρ, with ∂p/∂e|_ρ = ωρ.
     #[inline]
     pub fn sound_speed_squared(&self, rho: f64, e: f64) -> f64 {
+        self.pressure_and_sound_speed_squared(rho, e).1
+    }
+
+    /// p and c² from one evaluation of the exponentials.
+    #[inline]
+    pub fn pressure_and_sound_speed_squared(&self, rho: f64, e: f64) -> (f64, f64) {
         let (cold, dcold_drho) = self.cold(rho);
         let p = cold + self.omega * rho * e;
-        dcold_drho + self.omega * e + p * self.omega / rho
+        (p, dcold_drho + self.omega * e + p * self.omega / rho)
     }
 
     pub fn energy_for_pressure(&self, rho: f64, p: f64) -> f64 {
@@ -79,10 +85,10 @@ impl Eos {
                 let p = (gamma - 1.0) * rho * e;
                 (p, (gamma * p.max(0.0) / rho).sqrt())
             }
-            Eos::Jwl(jwl) => (
-                jwl.pressure(rho, e),
-                jwl.sound_speed_squared(rho, e).max(0.0).sqrt(),
-            ),
+            Eos::Jwl(jwl) => {
+                let (p, c2) = jwl.pressure_and_sound_speed_squared(rho, e);
+                (p, c2.max(0.0).sqrt())
+            }
         }
     }
 

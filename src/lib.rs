@@ -11,6 +11,7 @@ pub mod exact;
 pub mod init;
 pub mod kernel;
 pub mod metrics;
+pub mod neighbor_list;
 pub mod neighbors;
 pub mod output;
 pub mod particles;

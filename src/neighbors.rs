@@ -126,26 +126,6 @@ impl<const D: usize> CellGrid<D> {
         });
     }
 
-    /// The largest of `values` (one per particle) per cell; 0 for empty cells.
-    pub fn cell_maxima(&self, values: &[f64]) -> Vec<f64> {
-        self.cell_start
-            .windows(2)
-            .map(|range| {
-                self.sorted[range[0] as usize..range[1] as usize]
-                    .iter()
-                    .fold(0.0, |acc: f64, &j| acc.max(values[j as usize]))
-            })
-            .collect()
-    }
-
-    /// The largest entry of `maxima` (from `cell_maxima`) over the cells
-    /// that meet the ball of `radius` around `center`.
-    pub fn max_near(&self, maxima: &[f64], center: &Vector<D>, radius: f64) -> f64 {
-        let mut largest = 0.0_f64;
-        self.for_each_cell_near(center, radius, |cell| largest = largest.max(maxima[cell]));
-        largest
-    }
-
     /// Calls `visit(cell)` once for every cell that may hold a point within
     /// `radius` of `center`.
     fn for_each_cell_near(&self, center: &Vector<D>, radius: f64, mut visit: impl FnMut(usize)) {

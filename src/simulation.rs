@@ -110,6 +110,9 @@ pub struct Summary {
     pub figures: BTreeMap<String, f64>,
     pub effects: EffectCounters,
     pub phase_seconds: PhaseTimings,
+    /// How often the neighbour list was built (it is kept across steps otherwise).
+    #[serde(default)]
+    pub neighbor_list_builds: u64,
 }
 
 pub struct RunOutcome {
@@ -194,6 +197,7 @@ fn run_in<const D: usize>(
             .collect(),
         effects: solver.counters(),
         phase_seconds: solver.timings(),
+        neighbor_list_builds: solver.neighbor_list_builds(),
     };
     Ok(RunOutcome { summary, snapshots })
 }
@@ -245,6 +249,7 @@ pub struct StepRate {
     pub seconds: f64,
     pub particle_steps_per_second: f64,
     pub phase_seconds: PhaseTimings,
+    pub neighbor_list_builds: u64,
 }
 
 pub fn step_rate(scene: &Scene, steps: u64) -> Result<StepRate, RunError> {
@@ -263,6 +268,7 @@ fn step_rate_in<const D: usize>(scene: &Scene, steps: u64) -> Result<StepRate, R
     };
     let (mut solver, _) = solver_for::<D>(scene).map_err(breakdown)?;
     let before = solver.timings();
+    let builds_before = solver.neighbor_list_builds();
     let started = Instant::now();
     for _ in 0..steps {
         solver.step_toward(f64::INFINITY).map_err(breakdown)?;
@@ -276,5 +282,6 @@ fn step_rate_in<const D: usize>(scene: &Scene, steps: u64) -> Result<StepRate, R
         seconds,
         particle_steps_per_second: (particles as u64 * solver.steps()) as f64 / seconds,
         phase_seconds: after.minus(&before),
+        neighbor_list_builds: solver.neighbor_list_builds() - builds_before,
     })
 }

@@ -9,16 +9,19 @@ use crate::domain::{Boundary, Domain};
 use crate::effects::{smoothing, EffectCounters, Effects};
 use crate::eos::Eos;
 use crate::kernel::{Kernel, SUPPORT};
-use crate::neighbors::CellGrid;
+use crate::neighbor_list::NeighborList;
 use crate::particles::Particles;
 use crate::space::Vector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Neighbour candidates are gathered this much beyond the support, so that
-/// the smoothing-length iteration rarely has to search again.
-const SEARCH_MARGIN: f64 = 1.1;
+/// A neighbour list is kept while every support could still grow by this
+/// factor within what it covers, so that the h iteration rarely outgrows it.
+const H_GROWTH: f64 = 1.05;
+
+/// Rebuilds of the neighbour list within one evaluation before giving up.
+const MAX_REBUILDS: usize = 4;
 
 /// Particles per parallel task: small enough to balance two cores, large
 /// enough that the per-step loops of a 1D run are not all scheduling.
@@ -111,6 +114,9 @@ pub struct Solver<const D: usize> {
     e_half: Vec<f64>,
     timings: PhaseTimings,
     counters: EffectCounters,
+    /// Kept across steps while it covers every support.
+    neighbors: Option<NeighborList<D>>,
+    neighbor_list_builds: u64,
 }
 
 impl<const D: usize> Solver<D> {
@@ -135,6 +141,8 @@ impl<const D: usize> Solver<D> {
             v_half: Vec::new(),
             e_half: Vec::new(),
             timings: PhaseTimings::default(),
+            neighbors: None,
+            neighbor_list_builds: 0,
         };
         solver.compute_rates(0.0)?;
         solver.update_eos();
@@ -158,6 +166,10 @@ impl<const D: usize> Solver<D> {
 
     pub fn timings(&self) -> PhaseTimings {
         self.timings
+    }
+
+    pub fn neighbor_list_builds(&self) -> u64 {
+        self.neighbor_list_builds
     }
 
     pub fn counters(&self) -> EffectCounters {
@@ -264,6 +276,7 @@ impl<const D: usize> Solver<D> {
         if let Some(fraction) = &p.burn_fraction {
             (&mut p.p, fraction)
                 .into_par_iter()
+                .with_min_len(CHUNK)
                 .for_each(|(p, &f)| *p *= f);
         }
     }
@@ -332,231 +345,212 @@ impl<const D: usize> Solver<D> {
         self.update_burn(t);
         self.timings.effects += started.elapsed().as_secs_f64();
 
-        // Neighbour candidates: within the support (plus a margin) of each particle.
         let started = Instant::now();
         let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
         self.check_periodic_reach(h_max)?;
-        let mirror_sources = self.append_mirrors(SUPPORT * h_max * SEARCH_MARGIN);
-        // Positions stay fixed through this evaluation; the searches keep their own copy
-        // while the other fields are updated.
-        let positions = self.particles.x.clone();
-        let mut typical_h = self.particles.h[..n].to_vec();
-        let (_, median, _) = typical_h.select_nth_unstable_by(n / 2, f64::total_cmp);
-        let grid = CellGrid::build(
-            &positions,
-            &config.domain,
-            SUPPORT * *median * SEARCH_MARGIN,
-        );
-        let query = |i: usize, radius: f64| {
-            let mut found = Vec::with_capacity(64);
-            grid.for_each_within(&positions, &config.domain, &positions[i], radius, |j, r| {
-                if j != i {
-                    found.push((j as u32, r));
-                }
-            });
-            found
-        };
-        // Mirrors gather too: their supports may reach particles inside.
-        let total = positions.len();
-        let search = |i: usize, h: f64| {
-            let reach = SUPPORT * h * SEARCH_MARGIN;
-            Candidates {
-                reach,
-                near: query(i, reach),
-            }
-        };
+        let mirror_sources = self.append_mirrors(self.reach(h_max));
+        // Mirrors are made afresh each evaluation, so their rows cannot be kept.
         let h = &self.particles.h;
-        let mut candidates: Vec<Candidates> = (0..total)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|i| search(i, h[i]))
-            .collect();
+        let kept = mirror_sources.is_empty()
+            && self.neighbors.as_mut().is_some_and(|list| {
+                list.update(&self.particles.x, &config.domain, |i| {
+                    SUPPORT * H_GROWTH * h[i]
+                })
+            });
+        if !kept {
+            self.rebuild_neighbors(&vec![0.0; h.len()]);
+        }
         self.timings.neighbors += started.elapsed().as_secs_f64();
 
-        // Density and smoothing length; a particle whose h outgrows its
-        // candidates searches again, and keeps the wider set.
+        // Density and smoothing length. A support that outgrows what the
+        // list covers (its own, or a mirror's) rebuilds the list wide enough
+        // for the largest h tried, and every particle solves again.
         let started = Instant::now();
-        let p = &self.particles;
-        let gathered = &candidates;
-        let solve =
-            |i: usize| -> Result<(smoothing::DensityState, usize, Option<Candidates>), Breakdown> {
-                let mut widened: Option<Candidates> = None;
-                let solution = {
-                    let mut sums = |h: f64| {
-                        if SUPPORT * h > widened.as_ref().unwrap_or(&gathered[i]).reach {
-                            widened = Some(search(i, h));
-                        }
-                        let near = &widened.as_ref().unwrap_or(&gathered[i]).near;
-                        let masses = near.iter().map(|&(j, r)| (p.m[j as usize], r));
-                        smoothing::density_sums(&kernel, p.m[i], masses, h)
-                    };
-                    match config.effects.adaptive_h {
-                        Some(adaptive) => adaptive
-                            .solve::<D>(p.m[i], config.eta, p.h[i], &mut sums)
-                            .ok_or_else(|| {
-                                self.breakdown(
-                                    i,
-                                    "h",
-                                    p.h[i],
-                                    "smoothing length iteration did not converge",
-                                )
-                            })?,
-                        None => {
-                            let h = p.h[i];
-                            let (rho, _) = sums(h);
-                            (smoothing::DensityState { h, rho, omega: 1.0 }, 0)
-                        }
+        let mut rebuilds = 0;
+        loop {
+            let list = self.neighbors.as_ref().expect("built above");
+            let p = &self.particles;
+            let solve = |i: usize| -> Result<DensitySolution, Breakdown> {
+                let mut outgrown: f64 = 0.0;
+                let mut sums = |h: f64| {
+                    if SUPPORT * h > list.radius(i) {
+                        outgrown = outgrown.max(h);
+                    }
+                    let masses = list.row(i).map(|(j, r)| (p.m[j], r));
+                    smoothing::density_sums(&kernel, p.m[i], masses, h)
+                };
+                let solution = match config.effects.adaptive_h {
+                    Some(adaptive) => adaptive.solve::<D>(p.m[i], config.eta, p.h[i], sums),
+                    None => {
+                        let h = p.h[i];
+                        let (rho, _) = sums(h);
+                        Some((smoothing::DensityState { h, rho, omega: 1.0 }, 0))
                     }
                 };
-                Ok((solution.0, solution.1, widened))
+                match solution {
+                    _ if outgrown > 0.0 => Ok(DensitySolution::Outgrown(outgrown)),
+                    Some((state, iterations)) => Ok(DensitySolution::Solved(state, iterations)),
+                    None => Err(self.breakdown(
+                        i,
+                        "h",
+                        p.h[i],
+                        "smoothing length iteration did not converge",
+                    )),
+                }
             };
-        let states = (0..n)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(solve)
-            .collect::<Result<Vec<_>, _>>()?;
-        let particles = &mut self.particles;
-        for (i, (state, iterations, widened)) in states.into_iter().enumerate() {
-            particles.h[i] = state.h;
-            particles.rho[i] = state.rho;
-            particles.omega[i] = state.omega;
-            self.counters.adaptive_h.evaluations += iterations as u64;
-            if let Some(widened) = widened {
-                candidates[i] = widened;
+            let states = (0..n)
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .map(solve)
+                .collect::<Result<Vec<_>, _>>()?;
+            // The h each particle needs covered (0 when it is), mirrors after their sources.
+            let mut outgrown: Vec<f64> = states
+                .iter()
+                .map(|state| match state {
+                    DensitySolution::Outgrown(h) => *h,
+                    DensitySolution::Solved(..) => 0.0,
+                })
+                .collect();
+            for (k, &source) in mirror_sources.iter().enumerate() {
+                let h = match states[source as usize] {
+                    DensitySolution::Outgrown(h)
+                    | DensitySolution::Solved(smoothing::DensityState { h, .. }, _) => h,
+                };
+                outgrown.push(if SUPPORT * h > list.radius(n + k) {
+                    h
+                } else {
+                    0.0
+                });
             }
+            if outgrown.iter().all(|&h| h == 0.0) {
+                let particles = &mut self.particles;
+                for (i, state) in states.into_iter().enumerate() {
+                    if let DensitySolution::Solved(state, iterations) = state {
+                        particles.h[i] = state.h;
+                        particles.rho[i] = state.rho;
+                        particles.omega[i] = state.omega;
+                        self.counters.adaptive_h.evaluations += iterations as u64;
+                    }
+                }
+                break;
+            }
+            rebuilds += 1;
+            if rebuilds > MAX_REBUILDS {
+                let i = outgrown
+                    .iter()
+                    .position(|&h| h > 0.0)
+                    .expect("some particle outgrew");
+                return Err(self.breakdown(
+                    i,
+                    "h",
+                    outgrown[i],
+                    "smoothing length keeps outgrowing its neighbour list",
+                ));
+            }
+            let started = Instant::now();
+            self.rebuild_neighbors(&outgrown);
+            self.timings.neighbors += started.elapsed().as_secs_f64();
         }
-        particles.refresh_copies(n, &mirror_sources);
+        self.particles.refresh_copies(n, &mirror_sources);
         self.update_eos();
         self.timings.density += started.elapsed().as_secs_f64();
 
-        // Pair lists: j interacts with i when r < 2 max(h_i, h_j). The pairs
-        // that only j's support reaches (i's reach ≤ r < 2 h_j) are missing
-        // from i's candidates but lie in j's, so j hands them over.
         let started = Instant::now();
-        let p = &self.particles;
-        let outgrown: Vec<(usize, Candidates)> = (n..total)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .filter(|&g| SUPPORT * p.h[g] > candidates[g].reach)
-            .map(|g| (g, search(g, p.h[g])))
-            .collect();
-        for (g, wider) in outgrown {
-            candidates[g] = wider;
-        }
-        // Only a support wider than the narrowest reach can hand anything over.
-        let narrowest = candidates[..n]
-            .iter()
-            .map(|c| c.reach)
-            .fold(f64::INFINITY, f64::min);
-        let mut handed_over: Vec<(u32, u32)> = (0..total)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .filter(|&j| SUPPORT * p.h[j] >= narrowest)
-            .flat_map_iter(|j| {
-                let support = SUPPORT * p.h[j];
-                let candidates = &candidates;
-                candidates[j]
-                    .near
-                    .iter()
-                    .filter(move |&&(i, r)| {
-                        (i as usize) < n && r < support && r >= candidates[i as usize].reach
-                    })
-                    .map(move |&(i, _)| (i, j as u32))
-            })
-            .collect();
-        handed_over.par_sort_unstable();
-        let neighbors: Vec<Vec<u32>> = (0..n)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|i| {
-                let mut row: Vec<u32> = candidates[i]
-                    .near
-                    .iter()
-                    .filter(|&&(j, r)| r < SUPPORT * p.h[i].max(p.h[j as usize]))
-                    .map(|&(j, _)| j)
-                    .collect();
-                let first = handed_over.partition_point(|&(a, _)| (a as usize) < i);
-                row.extend(
-                    handed_over[first..]
-                        .iter()
-                        .take_while(|&&(a, _)| a as usize == i)
-                        .map(|&(_, j)| j),
-                );
-                row
-            })
-            .collect();
-        drop(candidates);
-        self.timings.neighbors += started.elapsed().as_secs_f64();
-
-        let started = Instant::now();
-        self.compute_forces(&neighbors);
+        self.compute_forces(n);
         self.timings.forces += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
         if let Some(conduction) = config.effects.conduction {
+            let list = self.neighbors.as_ref().expect("built above");
             let p = &self.particles;
-            let rates: Vec<f64> = (0..n)
+            let rates: Vec<(f64, u64)> = (0..n)
                 .into_par_iter()
                 .with_min_len(CHUNK)
                 .map(|i| {
                     let mut rate = 0.0;
-                    for &j in &neighbors[i] {
-                        let j = j as usize;
-                        let r = config.domain.separation(&p.x[i], &p.x[j]).norm();
+                    let mut pairs = 0;
+                    for (j, r) in interacting(list, &p.h, i) {
                         let f_mean =
                             0.5 * (kernel.derivative(r, p.h[i]) + kernel.derivative(r, p.h[j]));
                         let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
                         rate += p.m[j]
                             * conduction
                                 .pair_rate(p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
+                        pairs += 1;
                     }
-                    rate
+                    (rate, pairs)
                 })
                 .collect();
-            self.counters.conduction.evaluations +=
-                neighbors.iter().map(|row| row.len() as u64).sum::<u64>();
             let particles = &mut self.particles;
-            for (i, &rate) in rates.iter().enumerate() {
-                particles.dedt[i] += rate;
-            }
-            particles
+            let stored = particles
                 .conduction_rate
                 .as_mut()
-                .expect("allocated with the effect")[..n]
-                .copy_from_slice(&rates);
+                .expect("allocated with the effect");
+            for (i, &(rate, pairs)) in rates.iter().enumerate() {
+                particles.dedt[i] += rate;
+                stored[i] = rate;
+                self.counters.conduction.evaluations += pairs;
+            }
         }
         self.timings.effects += started.elapsed().as_secs_f64();
         self.particles.truncate(n);
         Ok(())
     }
 
+    /// The radius a particle with smoothing length h gathers candidates
+    /// within: its support and the skin, but less than half a periodic box.
+    fn reach(&self, h: f64) -> f64 {
+        let domain = self.config.domain;
+        let half_box = (0..D)
+            .filter(|&k| domain.is_periodic(k))
+            .map(|k| 0.5 * domain.length(k))
+            .fold(f64::INFINITY, f64::min);
+        (SUPPORT * h * skin_factor::<D>()).min(half_box)
+    }
+
+    /// A fresh neighbour list at the current positions, each particle
+    /// reaching for the larger of its h and `h_needed`.
+    fn rebuild_neighbors(&mut self, h_needed: &[f64]) {
+        let p = &self.particles;
+        let reach = (0..p.len())
+            .map(|i| self.reach(p.h[i].max(h_needed[i])))
+            .collect();
+        self.neighbors = Some(NeighborList::build(&p.x, &self.config.domain, reach));
+        self.neighbor_list_builds += 1;
+    }
+
     /// Accelerations, energy rates and signal speeds (grad-h SPH with viscosity).
-    fn compute_forces(&mut self, neighbors: &[Vec<u32>]) {
+    /// Only the first `n` particles get rates; the rest are mirrors.
+    fn compute_forces(&mut self, n: usize) {
         let config = self.config;
         let kernel = config.kernel;
         let viscosity = config.effects.viscosity;
+        let list = self.neighbors.as_ref().expect("built with the densities");
         let p = &self.particles;
-        let n = neighbors.len();
+        // p/(Ωρ²) of every particle, mirrors included, once rather than per pair.
+        let pressure_terms: Vec<f64> = (&p.p, &p.omega, &p.rho)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|(&p, &omega, &rho)| p / (omega * rho * rho))
+            .collect();
         let rates: Vec<(Vector<D>, f64, f64, u64)> = (0..n)
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(|i| {
-                let pressure_i = p.p[i] / (p.omega[i] * p.rho[i] * p.rho[i]);
+                let pressure_i = pressure_terms[i];
                 let mut a = Vector::zero();
                 let mut dedt = 0.0;
                 let mut signal = p.c[i];
                 let mut viscous_pairs = 0;
-                for &j in &neighbors[i] {
-                    let j = j as usize;
+                for (j, r) in interacting(list, &p.h, i) {
                     let dx = config.domain.separation(&p.x[i], &p.x[j]);
-                    let r = dx.norm();
                     if r == 0.0 {
                         continue;
                     }
                     let unit = dx * (1.0 / r);
                     let f_i = kernel.derivative(r, p.h[i]);
                     let f_j = kernel.derivative(r, p.h[j]);
-                    let pressure_j = p.p[j] / (p.omega[j] * p.rho[j] * p.rho[j]);
+                    let pressure_j = pressure_terms[j];
                     let w = (p.v[i] - p.v[j]).dot(&unit);
                     a -= unit * (p.m[j] * (pressure_i * f_i + pressure_j * f_j));
                     dedt += p.m[j] * pressure_i * f_i * w;
@@ -619,44 +613,47 @@ impl<const D: usize> Solver<D> {
     /// The first particle whose state is not physical, if any.
     fn check_state(&self) -> Result<(), Breakdown> {
         let p = &self.particles;
-        let bad = (0..p.len()).into_par_iter().find_map_first(|i| {
-            let checks: [(&'static str, f64, bool, &'static str); 5] = [
-                (
-                    "rho",
-                    p.rho[i],
-                    p.rho[i] > 0.0 && p.rho[i].is_finite(),
-                    "density not positive and finite",
-                ),
-                (
-                    "e",
-                    p.e[i],
-                    p.e[i] >= 0.0 && p.e[i].is_finite(),
-                    "negative or non-finite internal energy",
-                ),
-                (
-                    "p",
-                    p.p[i],
-                    p.p[i] >= 0.0 && p.p[i].is_finite(),
-                    "negative or non-finite pressure",
-                ),
-                (
-                    "x",
-                    p.x[i].norm(),
-                    p.x[i].is_finite(),
-                    "non-finite position",
-                ),
-                (
-                    "v",
-                    p.v[i].norm(),
-                    p.v[i].is_finite(),
-                    "non-finite velocity",
-                ),
-            ];
-            checks
-                .into_iter()
-                .find(|check| !check.2)
-                .map(|(quantity, value, _, reason)| (i, quantity, value, reason))
-        });
+        let bad = (0..p.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .find_map_first(|i| {
+                let checks: [(&'static str, f64, bool, &'static str); 5] = [
+                    (
+                        "rho",
+                        p.rho[i],
+                        p.rho[i] > 0.0 && p.rho[i].is_finite(),
+                        "density not positive and finite",
+                    ),
+                    (
+                        "e",
+                        p.e[i],
+                        p.e[i] >= 0.0 && p.e[i].is_finite(),
+                        "negative or non-finite internal energy",
+                    ),
+                    (
+                        "p",
+                        p.p[i],
+                        p.p[i] >= 0.0 && p.p[i].is_finite(),
+                        "negative or non-finite pressure",
+                    ),
+                    (
+                        "x",
+                        p.x[i].norm(),
+                        p.x[i].is_finite(),
+                        "non-finite position",
+                    ),
+                    (
+                        "v",
+                        p.v[i].norm(),
+                        p.v[i].is_finite(),
+                        "non-finite velocity",
+                    ),
+                ];
+                checks
+                    .into_iter()
+                    .find(|check| !check.2)
+                    .map(|(quantity, value, _, reason)| (i, quantity, value, reason))
+            });
         match bad {
             Some((i, quantity, value, reason)) => Err(self.breakdown(i, quantity, value, reason)),
             None => Ok(()),
@@ -667,7 +664,7 @@ impl<const D: usize> Solver<D> {
     fn check_periodic_reach(&self, h_max: f64) -> Result<(), Breakdown> {
         let domain = self.config.domain;
         for k in 0..D {
-            if domain.is_periodic(k) && SUPPORT * h_max * SEARCH_MARGIN >= 0.5 * domain.length(k) {
+            if domain.is_periodic(k) && SUPPORT * h_max >= 0.5 * domain.length(k) {
                 let i = (0..self.particles.len())
                     .find(|&i| self.particles.h[i] == h_max)
                     .expect("h_max is some particle's h");
@@ -700,8 +697,26 @@ impl<const D: usize> Solver<D> {
     }
 }
 
-/// Neighbour candidates gathered beyond the support.
-struct Candidates {
-    reach: f64,
-    near: Vec<(u32, f64)>,
+/// One particle's density solve: its state and the Newton iterations used,
+/// or the smoothing length it tried that its neighbour row does not cover.
+enum DensitySolution {
+    Solved(smoothing::DensityState, usize),
+    Outgrown(f64),
+}
+
+/// The particles that interact with i, r < 2 max(h_i, h_j), and their distances.
+fn interacting<'a, const D: usize>(
+    list: &'a NeighborList<D>,
+    h: &'a [f64],
+    i: usize,
+) -> impl Iterator<Item = (usize, f64)> + 'a {
+    let h_i = h[i];
+    list.row(i)
+        .filter(move |&(j, r)| r < SUPPORT * h_i.max(h[j]))
+}
+
+/// Candidates reach this factor times the support: the skin adds half the
+/// support's volume again, which lets the list serve several steps.
+fn skin_factor<const D: usize>() -> f64 {
+    1.5_f64.powf(1.0 / D as f64)
 }

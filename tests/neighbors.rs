@@ -1,7 +1,8 @@
-//! The cell-list neighbour search against a brute-force O(N²) oracle that
-//! uses nothing but `Domain::separation`.
+//! The cell-list neighbour search and the neighbour list kept across steps,
+//! against brute-force O(N²) oracles that use nothing but `Domain::separation`.
 
 use blastsph::domain::{Boundary, Domain};
+use blastsph::neighbor_list::NeighborList;
 use blastsph::neighbors::CellGrid;
 use blastsph::space::Vector;
 
@@ -447,123 +448,6 @@ fn degenerate_sets() {
     );
 }
 
-/// The width of the cells `CellGrid::build` uses on each axis when it does
-/// not coarsen: `cell_size` on open axes, the period divided evenly on
-/// periodic ones. Panics if the grid would be coarsened (then the widths
-/// are not known from outside).
-fn uncoarsened_widths<const D: usize>(
-    positions: &[Vector<D>],
-    domain: &Domain<D>,
-    cell_size: f64,
-) -> [f64; D] {
-    let mut width = [cell_size; D];
-    let mut cells = 1usize;
-    for k in 0..D {
-        if domain.is_periodic(k) {
-            let n = ((domain.length(k) / cell_size).floor() as usize).max(1);
-            width[k] = domain.length(k) / n as f64;
-            cells *= n;
-        } else {
-            let lo = positions.iter().map(|x| x[k]).fold(f64::INFINITY, f64::min);
-            let hi = positions
-                .iter()
-                .map(|x| x[k])
-                .fold(f64::NEG_INFINITY, f64::max);
-            cells *= ((hi - lo) / cell_size).floor() as usize + 1;
-        }
-    }
-    assert!(
-        cells <= 4 * positions.len() + 64,
-        "test setup: this grid would be coarsened"
-    );
-    width
-}
-
-fn check_max_near<const D: usize>(seed: u64, upper: [f64; D], boundary: [Boundary; D], n: usize) {
-    let mut rng = Rng(seed);
-    let domain = domain(upper, boundary);
-    let positions = random_points(&mut rng, &domain, n);
-    // positive values, like smoothing lengths or signal speeds, with a few
-    // large outliers so that "local" and "global" differ
-    let mut values: Vec<f64> = (0..n).map(|_| rng.range(0.5, 2.0)).collect();
-    for j in (0..n).step_by(97) {
-        values[j] = 10.0 + j as f64;
-    }
-    let global = values.iter().copied().fold(0.0, f64::max);
-    let shortest = upper.iter().copied().fold(f64::INFINITY, f64::min);
-    let extra = random_points(&mut rng, &domain, 20);
-    for cell_size in [0.1 * shortest, 0.17 * shortest, 0.3 * shortest] {
-        let grid = CellGrid::build(&positions, &domain, cell_size);
-        let width = uncoarsened_widths(&positions, &domain, cell_size);
-        let maxima = grid.cell_maxima(&values);
-
-        // cell_maxima: one entry per cell, each 0 (empty) or some particle's
-        // value, at most n non-empty, and the largest is the global maximum.
-        assert!(maxima.len() >= n.min(2) && maxima.len() <= 4 * n + 64);
-        assert!(maxima.iter().all(|&m| m == 0.0 || values.contains(&m)));
-        assert!(maxima.iter().filter(|&&m| m > 0.0).count() <= n);
-        assert_eq!(maxima.iter().copied().fold(0.0, f64::max), global);
-
-        for radius in [0.02 * shortest, cell_size, 0.25 * shortest, 0.45 * shortest] {
-            for (i, center) in positions.iter().chain(&extra).enumerate() {
-                let context =
-                    format!("{boundary:?}, cell size {cell_size}, radius {radius}, centre #{i}");
-                let near = grid.max_near(&maxima, center, radius);
-                // the true maximum over the ball
-                let local = brute_force(&positions, &domain, center, radius)
-                    .iter()
-                    .map(|&(j, _)| values[j])
-                    .fold(0.0, f64::max);
-                // the maximum over the box reaching one cell beyond the ball
-                // on every axis, which holds every cell that meets the ball
-                let reach = positions
-                    .iter()
-                    .zip(&values)
-                    .filter(|(x, _)| {
-                        let d = domain.separation(center, x);
-                        (0..D).all(|k| d[k].abs() <= radius + width[k] * (1.0 + 1e-9))
-                    })
-                    .map(|(_, &v)| v)
-                    .fold(0.0, f64::max);
-                assert!(
-                    near >= local,
-                    "{context}: max_near = {near} below the local maximum {local}"
-                );
-                assert!(
-                    near <= reach,
-                    "{context}: max_near = {near} above the maximum {reach} of nearby cells"
-                );
-                assert!(near <= global);
-                assert!(
-                    near == 0.0 || values.contains(&near),
-                    "{context}: max_near = {near} is no particle's value"
-                );
-                // growing the radius never lowers the bound
-                assert!(
-                    grid.max_near(&maxima, center, 2.0 * radius) >= near,
-                    "{context}: not monotone in radius"
-                );
-            }
-        }
-        // a ball over the whole box sees everything
-        let diagonal = upper.iter().map(|l| l * l).sum::<f64>().sqrt();
-        for center in &extra {
-            assert_eq!(grid.max_near(&maxima, center, 1.01 * diagonal), global);
-        }
-    }
-}
-
-#[test]
-fn max_near_bounds() {
-    check_max_near(51, [1.0], [Open], 300);
-    check_max_near(52, [1.0], [Periodic], 300);
-    check_max_near(53, [1.0, 0.7], [Open, Open], 400);
-    check_max_near(54, [1.0, 0.7], [Periodic, Periodic], 400);
-    check_max_near(55, [1.0, 0.7], [Periodic, Open], 400);
-    check_max_near(56, [1.0, 0.8, 1.3], [Open, Open, Open], 700);
-    check_max_near(57, [1.0, 0.8, 1.3], [Periodic, Periodic, Periodic], 500);
-}
-
 /// An open domain whose extent divided by the cell size makes the cell
 /// count overflow `usize`: here 2²² cells per axis in 3D, 2⁶⁶ in all,
 /// which wraps to 0 and passes the cap on the number of cells.
@@ -587,4 +471,155 @@ fn huge_open_extent_does_not_overflow_the_cell_count() {
     );
     // two close particles see each other and themselves, the far one itself
     assert_eq!(pairs, 2 * (2 * 2 + 1) + 3 * 3);
+}
+
+/// Each particle's reach: mostly alike, with a few wide ones (like the hot
+/// particles of a blast) so that many pairs are covered by one side only.
+fn random_reach(rng: &mut Rng, n: usize, typical: f64, widest: f64) -> Vec<f64> {
+    (0..n)
+        .map(|j| {
+            if j % 37 == 0 {
+                rng.range(2.0 * typical, widest)
+            } else {
+                rng.range(0.7 * typical, 1.3 * typical)
+            }
+        })
+        .collect()
+}
+
+/// The particles a row must hold: j ≠ i closer than the wider of the two reaches.
+fn oracle_row<const D: usize>(
+    positions: &[Vector<D>],
+    domain: &Domain<D>,
+    reach: &[f64],
+    i: usize,
+) -> Vec<(usize, f64)> {
+    let mut row: Vec<(usize, f64)> = (0..positions.len())
+        .filter(|&j| j != i)
+        .filter_map(|j| {
+            let r = domain.separation(&positions[i], &positions[j]).norm();
+            (r < reach[i].max(reach[j])).then_some((j, r))
+        })
+        .collect();
+    row.sort_by_key(|&(j, _)| j);
+    row
+}
+
+fn sorted_row<const D: usize>(list: &NeighborList<D>, i: usize) -> Vec<(usize, f64)> {
+    let mut row: Vec<(usize, f64)> = list.row(i).collect();
+    row.sort_by_key(|&(j, _)| j);
+    row
+}
+
+fn same_rows(found: &[(usize, f64)], expected: &[(usize, f64)], context: &str) {
+    let indices = |row: &[(usize, f64)]| row.iter().map(|&(j, _)| j).collect::<Vec<_>>();
+    assert_eq!(indices(found), indices(expected), "{context}: rows differ");
+    for (&(j, r), &(_, exact)) in found.iter().zip(expected) {
+        assert!(
+            (r - exact).abs() <= 1e-12,
+            "{context}: r_{j} = {r}, not {exact}"
+        );
+    }
+}
+
+/// Builds a list on random particles, checks every row against the oracle,
+/// then moves the particles a little and a lot and checks what `update` says.
+fn check_neighbor_list<const D: usize>(
+    seed: u64,
+    upper: [f64; D],
+    boundary: [Boundary; D],
+    n: usize,
+    typical_reach: f64,
+) {
+    let mut rng = Rng(seed);
+    let domain = domain(upper, boundary);
+    let shortest = upper.iter().copied().fold(f64::INFINITY, f64::min);
+    let positions = random_points(&mut rng, &domain, n);
+    let reach = random_reach(&mut rng, n, typical_reach * shortest, 0.3 * shortest);
+    let mut list = NeighborList::build(&positions, &domain, reach.clone());
+    let label = format!("{D}D {boundary:?}");
+    let mut pairs = 0;
+    let mut one_sided = 0;
+    for i in 0..n {
+        assert_eq!(list.radius(i), reach[i]);
+        let expected = oracle_row(&positions, &domain, &reach, i);
+        pairs += expected.len();
+        one_sided += expected.iter().filter(|&&(_, r)| r >= reach[i]).count();
+        same_rows(
+            &sorted_row(&list, i),
+            &expected,
+            &format!("{label}, row {i}"),
+        );
+    }
+    assert!(
+        pairs > 5 * n && one_sided > n / 10,
+        "{label}: too few pairs to test"
+    );
+
+    // A small motion: every particle within `radius(i)` of i now is still in its row.
+    let step = 0.1 * typical_reach * shortest;
+    let moved: Vec<Vector<D>> = positions
+        .iter()
+        .map(|x| {
+            let mut y = *x;
+            for k in 0..D {
+                y[k] += rng.range(-step, step) / (D as f64).sqrt();
+            }
+            let mut v = Vector::zero();
+            domain.confine(&mut y, &mut v);
+            y
+        })
+        .collect();
+    let needed = |i: usize| 0.5 * reach[i];
+    assert!(
+        list.update(&moved, &domain, needed),
+        "{label}: a small motion rebuilds"
+    );
+    for i in 0..n {
+        assert!(list.radius(i) >= reach[i] - 2.0 * step && list.radius(i) < reach[i]);
+        let found = sorted_row(&list, i);
+        for &(j, r) in &found {
+            let exact = domain.separation(&moved[i], &moved[j]).norm();
+            assert!(
+                (r - exact).abs() <= 1e-12,
+                "{label}: stale distance in row {i}"
+            );
+        }
+        for (j, x) in moved.iter().enumerate() {
+            let r = domain.separation(&moved[i], x).norm();
+            if j != i && r < list.radius(i) {
+                assert!(
+                    found.iter().any(|&(k, _)| k == j),
+                    "{label}: {j} at {r} < radius {} is missing from row {i}",
+                    list.radius(i)
+                );
+            }
+        }
+    }
+    // A support wider than what is left of a reach needs a new list.
+    assert!(!list.update(&moved, &domain, |i| reach[i]));
+    // So does one particle moving across its skin.
+    let mut jumped = moved.clone();
+    jumped[n / 2][0] =
+        domain.lower[0] + (jumped[n / 2][0] - domain.lower[0] + 0.2 * shortest) % upper[0];
+    assert!(
+        !list.update(&jumped, &domain, needed),
+        "{label}: a jump went unnoticed"
+    );
+}
+
+#[test]
+fn neighbor_list_rows_against_brute_force() {
+    check_neighbor_list(71, [1.0], [Open], 400, 0.02);
+    check_neighbor_list(72, [1.0], [Periodic], 400, 0.02);
+    check_neighbor_list(73, [1.0, 0.7], [Periodic, Periodic], 900, 0.06);
+    check_neighbor_list(74, [1.0, 0.7], [Periodic, Open], 900, 0.06);
+    check_neighbor_list(75, [1.0, 0.8, 1.3], [Open, Open, Open], 1500, 0.15);
+    check_neighbor_list(
+        76,
+        [1.0, 0.8, 1.3],
+        [Periodic, Periodic, Periodic],
+        1500,
+        0.15,
+    );
 }

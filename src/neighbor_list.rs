@@ -1,0 +1,178 @@
+//! Candidate neighbours kept across time steps (a Verlet list): each
+//! particle gathers everything within its reach, a skin beyond its support,
+//! and the list serves until some particle could have moved or grown past
+//! its skin. Rows are symmetric: j is in i's row when i is in j's, so a pair
+//! that only the wider of the two supports covers is in both rows.
+
+use crate::domain::Domain;
+use crate::neighbors::CellGrid;
+use crate::space::Vector;
+use rayon::prelude::*;
+
+/// Candidates per parallel task in the flat loops.
+const CHUNK: usize = 4096;
+
+pub struct NeighborList<const D: usize> {
+    /// Positions at the build, from which displacements are measured.
+    anchor: Vec<Vector<D>>,
+    /// The radius each particle gathered at the build.
+    reach: Vec<f64>,
+    /// What is left of each reach after the motion since the build: every
+    /// particle closer than `radius[i]` to i is in i's row.
+    radius: Vec<f64>,
+    /// Row i is `start[i]..start[i + 1]` of `owner`, `index` and `distance`.
+    start: Vec<usize>,
+    owner: Vec<u32>,
+    index: Vec<u32>,
+    /// Current separations, refreshed by `update`.
+    distance: Vec<f64>,
+}
+
+impl<const D: usize> NeighborList<D> {
+    /// Rows for `positions`, each particle gathering within `reach[i]`.
+    pub fn build(positions: &[Vector<D>], domain: &Domain<D>, reach: Vec<f64>) -> Self {
+        let n = positions.len();
+        assert_eq!(reach.len(), n);
+        let mut typical = reach.clone();
+        let cell_size = if n == 0 {
+            1.0
+        } else {
+            *typical.select_nth_unstable_by(n / 2, f64::total_cmp).1
+        };
+        let grid = CellGrid::build(positions, domain, cell_size);
+        let gathered: Vec<Vec<(u32, f64)>> = (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| {
+                let mut found = Vec::new();
+                grid.for_each_within(positions, domain, &positions[i], reach[i], |j, r| {
+                    if j != i {
+                        found.push((j as u32, r));
+                    }
+                });
+                found
+            })
+            .collect();
+        // Pairs that only j's reach covers (reach_i ≤ r < reach_j) are handed
+        // over from j's row; only a reach beyond the narrowest can have any.
+        let narrowest = reach.iter().cloned().fold(f64::INFINITY, f64::min);
+        let mut handed_over: Vec<(u32, u32)> = (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .filter(|&j| reach[j] > narrowest)
+            .flat_map_iter(|j| {
+                let (gathered, reach) = (&gathered, &reach);
+                gathered[j]
+                    .iter()
+                    .filter(move |&&(i, r)| r >= reach[i as usize])
+                    .map(move |&(i, _)| (i, j as u32))
+            })
+            .collect();
+        handed_over.par_sort_unstable();
+        let rows: Vec<Vec<(u32, f64)>> = gathered
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(256)
+            .map(|(i, mut row)| {
+                let first = handed_over.partition_point(|&(a, _)| (a as usize) < i);
+                row.extend(
+                    handed_over[first..]
+                        .iter()
+                        .take_while(|&&(a, _)| a as usize == i)
+                        .map(|&(_, j)| {
+                            (
+                                j,
+                                domain
+                                    .separation(&positions[i], &positions[j as usize])
+                                    .norm(),
+                            )
+                        }),
+                );
+                row
+            })
+            .collect();
+        let mut start = Vec::with_capacity(n + 1);
+        start.push(0);
+        for row in &rows {
+            start.push(start.last().unwrap() + row.len());
+        }
+        let mut owner = Vec::with_capacity(start[n]);
+        for (i, row) in rows.iter().enumerate() {
+            owner.extend(std::iter::repeat_n(i as u32, row.len()));
+        }
+        let (index, distance) = rows.into_iter().flatten().unzip();
+        Self {
+            anchor: positions.to_vec(),
+            radius: reach.clone(),
+            reach,
+            start,
+            owner,
+            index,
+            distance,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.anchor.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.anchor.is_empty()
+    }
+
+    /// Measures how far the particles moved since the build. When every
+    /// particle still covers `needed(i)`, refreshes the distances and returns
+    /// true; otherwise returns false and the list must be rebuilt.
+    pub fn update(
+        &mut self,
+        positions: &[Vector<D>],
+        domain: &Domain<D>,
+        needed: impl Fn(usize) -> f64 + Sync,
+    ) -> bool {
+        if positions.len() != self.len() {
+            return false;
+        }
+        let moved: Vec<f64> = (positions, &self.anchor)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|(x, x0)| domain.separation(x, x0).norm())
+            .collect();
+        // r(build) ≤ r(now) + moved_i + moved_j, and moved_j ≤ the largest.
+        let farthest = moved.iter().cloned().fold(0.0, f64::max);
+        (&mut self.radius, &self.reach, &moved)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .for_each(|(radius, &reach, &moved)| *radius = reach - moved - farthest);
+        let covered = (0..self.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .all(|i| needed(i) <= self.radius[i]);
+        if covered {
+            (&mut self.distance, &self.owner, &self.index)
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .for_each(|(r, &i, &j)| {
+                    *r = domain
+                        .separation(&positions[i as usize], &positions[j as usize])
+                        .norm()
+                });
+        }
+        covered
+    }
+
+    /// Every particle closer than this to i is in i's row.
+    #[inline]
+    pub fn radius(&self, i: usize) -> f64 {
+        self.radius[i]
+    }
+
+    /// Particle i's candidates and their current distances.
+    #[inline]
+    pub fn row(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let range = self.start[i]..self.start[i + 1];
+        self.index[range.clone()]
+            .iter()
+            .zip(&self.distance[range])
+            .map(|(&j, &r)| (j as usize, r))
+    }
+}
