@@ -128,30 +128,81 @@ impl<const D: usize> Kernel<D> {
             .sum()
     }
 
+    /// The kernel at smoothing length h, with 1/h and the normalisation
+    /// worked out once for the many pairs that share h.
     #[inline]
-    fn scale(&self, h: f64) -> f64 {
-        self.sigma / h.powi(D as i32)
+    pub fn at(&self, h: f64) -> KernelAt<D> {
+        let inv_h = 1.0 / h;
+        let value_scale = self.sigma * inv_h.powi(D as i32);
+        KernelAt {
+            kernel: *self,
+            support: SUPPORT * h,
+            inv_h,
+            value_scale,
+            derivative_scale: value_scale * inv_h,
+        }
     }
 
     /// W(r, h).
     #[inline]
     pub fn value(&self, r: f64, h: f64) -> f64 {
-        self.scale(h) * self.shape(r / h).0
+        self.at(h).value(r)
     }
 
     /// ∂W/∂r: the gradient is r̂ times this.
     #[inline]
     pub fn derivative(&self, r: f64, h: f64) -> f64 {
-        self.scale(h) / h * self.shape(r / h).1
+        self.at(h).derivative(r)
     }
 
     /// W and ∂W/∂h together, for the density and grad-h (Ω) sums.
     #[inline]
     pub fn value_and_h_derivative(&self, r: f64, h: f64) -> (f64, f64) {
-        let q = r / h;
-        let (f, df) = self.shape(q);
-        let scale = self.scale(h);
-        (scale * f, -scale / h * (D as f64 * f + q * df))
+        self.at(h).value_and_h_derivative(r)
+    }
+}
+
+/// A kernel at one smoothing length (see `Kernel::at`).
+#[derive(Clone, Copy, Debug)]
+pub struct KernelAt<const D: usize> {
+    kernel: Kernel<D>,
+    /// 2h: r/h rounded from r · (1/h) may fall just short of 2 at r = 2h,
+    /// so the support is tested on r itself.
+    support: f64,
+    inv_h: f64,
+    /// σ_D / h^D and σ_D / h^(D+1).
+    value_scale: f64,
+    derivative_scale: f64,
+}
+
+impl<const D: usize> KernelAt<D> {
+    /// f(q) and f'(q) at q = r/h, zero outside the support.
+    #[inline]
+    fn shape(&self, r: f64) -> (f64, f64) {
+        if r >= self.support {
+            return (0.0, 0.0);
+        }
+        self.kernel.shape(r * self.inv_h)
+    }
+
+    #[inline]
+    pub fn value(&self, r: f64) -> f64 {
+        self.value_scale * self.shape(r).0
+    }
+
+    #[inline]
+    pub fn derivative(&self, r: f64) -> f64 {
+        self.derivative_scale * self.shape(r).1
+    }
+
+    #[inline]
+    pub fn value_and_h_derivative(&self, r: f64) -> (f64, f64) {
+        let q = r * self.inv_h;
+        let (f, df) = self.shape(r);
+        (
+            self.value_scale * f,
+            -self.derivative_scale * (D as f64 * f + q * df),
+        )
     }
 }
 

@@ -9,8 +9,8 @@ use crate::neighbors::CellGrid;
 use crate::space::Vector;
 use rayon::prelude::*;
 
-/// Candidates per parallel task in the flat loops.
-const CHUNK: usize = 4096;
+/// Particles per parallel task.
+const CHUNK: usize = 1024;
 
 pub struct NeighborList<const D: usize> {
     /// Positions at the build, from which displacements are measured.
@@ -20,12 +20,9 @@ pub struct NeighborList<const D: usize> {
     /// What is left of each reach after the motion since the build: every
     /// particle closer than `radius[i]` to i is in i's row.
     radius: Vec<f64>,
-    /// Row i is `start[i]..start[i + 1]` of `owner`, `index` and `distance`.
+    /// Row i is `index[start[i]..start[i + 1]]`.
     start: Vec<usize>,
-    owner: Vec<u32>,
     index: Vec<u32>,
-    /// Current separations, refreshed by `update`.
-    distance: Vec<f64>,
 }
 
 impl<const D: usize> NeighborList<D> {
@@ -69,26 +66,17 @@ impl<const D: usize> NeighborList<D> {
             })
             .collect();
         handed_over.par_sort_unstable();
-        let rows: Vec<Vec<(u32, f64)>> = gathered
+        let rows: Vec<Vec<u32>> = gathered
             .into_par_iter()
             .enumerate()
             .with_min_len(256)
-            .map(|(i, mut row)| {
+            .map(|(i, row)| {
                 let first = handed_over.partition_point(|&(a, _)| (a as usize) < i);
-                row.extend(
-                    handed_over[first..]
-                        .iter()
-                        .take_while(|&&(a, _)| a as usize == i)
-                        .map(|&(_, j)| {
-                            (
-                                j,
-                                domain
-                                    .separation(&positions[i], &positions[j as usize])
-                                    .norm(),
-                            )
-                        }),
-                );
-                row
+                let handed = handed_over[first..]
+                    .iter()
+                    .take_while(|&&(a, _)| a as usize == i)
+                    .map(|&(_, j)| j);
+                row.into_iter().map(|(j, _)| j).chain(handed).collect()
             })
             .collect();
         let mut start = Vec::with_capacity(n + 1);
@@ -96,19 +84,12 @@ impl<const D: usize> NeighborList<D> {
         for row in &rows {
             start.push(start.last().unwrap() + row.len());
         }
-        let mut owner = Vec::with_capacity(start[n]);
-        for (i, row) in rows.iter().enumerate() {
-            owner.extend(std::iter::repeat_n(i as u32, row.len()));
-        }
-        let (index, distance) = rows.into_iter().flatten().unzip();
         Self {
             anchor: positions.to_vec(),
             radius: reach.clone(),
             reach,
             start,
-            owner,
-            index,
-            distance,
+            index: rows.concat(),
         }
     }
 
@@ -120,9 +101,8 @@ impl<const D: usize> NeighborList<D> {
         self.anchor.is_empty()
     }
 
-    /// Measures how far the particles moved since the build. When every
-    /// particle still covers `needed(i)`, refreshes the distances and returns
-    /// true; otherwise returns false and the list must be rebuilt.
+    /// Measures how far the particles moved since the build. Returns whether
+    /// every particle still covers `needed(i)`; if not, the list must be rebuilt.
     pub fn update(
         &mut self,
         positions: &[Vector<D>],
@@ -143,21 +123,10 @@ impl<const D: usize> NeighborList<D> {
             .into_par_iter()
             .with_min_len(CHUNK)
             .for_each(|(radius, &reach, &moved)| *radius = reach - moved - farthest);
-        let covered = (0..self.len())
+        (0..self.len())
             .into_par_iter()
             .with_min_len(CHUNK)
-            .all(|i| needed(i) <= self.radius[i]);
-        if covered {
-            (&mut self.distance, &self.owner, &self.index)
-                .into_par_iter()
-                .with_min_len(CHUNK)
-                .for_each(|(r, &i, &j)| {
-                    *r = domain
-                        .separation(&positions[i as usize], &positions[j as usize])
-                        .norm()
-                });
-        }
-        covered
+            .all(|i| needed(i) <= self.radius[i])
     }
 
     /// Every particle closer than this to i is in i's row.
@@ -166,13 +135,21 @@ impl<const D: usize> NeighborList<D> {
         self.radius[i]
     }
 
-    /// Particle i's candidates and their current distances.
+    /// Particle i's candidates j with x_i − x_j and |x_i − x_j| at `positions`.
     #[inline]
-    pub fn row(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let range = self.start[i]..self.start[i + 1];
-        self.index[range.clone()]
+    pub fn row<'a>(
+        &'a self,
+        i: usize,
+        positions: &'a [Vector<D>],
+        domain: &'a Domain<D>,
+    ) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
+        let x = positions[i];
+        self.index[self.start[i]..self.start[i + 1]]
             .iter()
-            .zip(&self.distance[range])
-            .map(|(&j, &r)| (j as usize, r))
+            .map(move |&j| {
+                let j = j as usize;
+                let dx = domain.separation(&x, &positions[j]);
+                (j, dx, dx.norm())
+            })
     }
 }

@@ -243,7 +243,7 @@ impl Scene {
             burn: self.effects.burn.as_ref().map(|spec| {
                 let mut origin = [0.0; 3];
                 origin[..spec.origin.len()].copy_from_slice(&spec.origin);
-                let (jwl, cj) = self
+                let (jwl, e0, cj) = self
                     .explosive()
                     .expect("validated: a burn has an explosive with a CJ state");
                 Burn {
@@ -253,14 +253,15 @@ impl Scene {
                     ramp_width: spec.ramp_width,
                     rho0: jwl.rho0,
                     cj_volume: jwl.rho0 / cj.rho,
+                    initial_pressure: jwl.pressure(jwl.rho0, e0),
                 }
             }),
         }
     }
 
-    /// The JWL products and the CJ state of the first region's explosive,
-    /// whose specific energy e is the detonation energy.
-    pub fn explosive(&self) -> Result<(Jwl, CjState), String> {
+    /// The JWL products, the detonation energy e₀ (the first region's
+    /// specific energy) and the CJ state of the explosive.
+    pub fn explosive(&self) -> Result<(Jwl, f64, CjState), String> {
         let Eos::Jwl(jwl) = self.eos else {
             return Err("a detonation needs JWL products (eos.kind = \"jwl\")".into());
         };
@@ -270,7 +271,7 @@ impl Scene {
             .and_then(|r| r.e)
             .ok_or("the explosive region must give its energy e")?;
         let cj = chapman_jouguet(&jwl, e0).map_err(|e| e.to_string())?;
-        Ok((jwl, cj))
+        Ok((jwl, e0, cj))
     }
 
     /// Output times in order, ending with the end time.

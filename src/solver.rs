@@ -8,7 +8,7 @@
 use crate::domain::{Boundary, Domain};
 use crate::effects::{smoothing, EffectCounters, Effects};
 use crate::eos::Eos;
-use crate::kernel::{Kernel, SUPPORT};
+use crate::kernel::{Kernel, KernelAt, SUPPORT};
 use crate::neighbor_list::NeighborList;
 use crate::particles::Particles;
 use crate::space::Vector;
@@ -180,7 +180,8 @@ impl<const D: usize> Solver<D> {
         &self.config
     }
 
-    /// Steps until `t_stop` exactly, calling `progress` after each step.
+    /// Steps until `t_stop` exactly, calling `progress` after each step,
+    /// and brings p and c up to date with the final energies for output.
     pub fn advance_to(
         &mut self,
         t_stop: f64,
@@ -190,11 +191,14 @@ impl<const D: usize> Solver<D> {
             self.step_toward(t_stop)?;
             progress(self);
         }
-        Ok(())
+        self.update_eos();
+        self.check_state()
     }
 
     /// One step of the stable size, shortened so as to land on `t_stop`
-    /// without leaving a sliver of a step before it.
+    /// without leaving a sliver of a step before it. Afterwards p and c are
+    /// those of the rate evaluation (at the predicted energies); each step
+    /// needs them only there, so the corrector does not pay for an EOS call.
     pub fn step_toward(&mut self, t_stop: f64) -> Result<(), Breakdown> {
         let remaining = t_stop - self.time;
         if self.dt_next >= remaining * (1.0 - 1e-12) {
@@ -254,7 +258,6 @@ impl<const D: usize> Solver<D> {
                 *v = *v_half + *a * (0.5 * dt);
                 *e = *e_half + *dedt * (0.5 * dt);
             });
-        self.update_eos();
         self.time += dt;
         self.steps += 1;
         self.timings.integration += started.elapsed().as_secs_f64();
@@ -263,22 +266,18 @@ impl<const D: usize> Solver<D> {
         Ok(())
     }
 
-    /// Pressure and sound speed of every particle from its ρ and e; under a
-    /// burn the pressure is the reacted fraction's. The sound speed stays the
-    /// products' so that the time step is ready for the front.
+    /// Pressure and sound speed of every particle from its ρ and e.
     fn update_eos(&mut self) {
-        let eos = self.config.eos;
+        let config = self.config;
         let p = &mut self.particles;
+        let fraction = p.burn_fraction.as_deref();
         (&mut p.p, &mut p.c, &p.rho, &p.e)
             .into_par_iter()
+            .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(p, c, &rho, &e)| (*p, *c) = eos.pressure_and_sound_speed(rho, e));
-        if let Some(fraction) = &p.burn_fraction {
-            (&mut p.p, fraction)
-                .into_par_iter()
-                .with_min_len(CHUNK)
-                .for_each(|(p, &f)| *p *= f);
-        }
+            .for_each(|(i, (p, c, &rho, &e))| {
+                (*p, *c) = pressure_and_sound_speed(&config, rho, e, fraction.map(|f| f[i]))
+            });
     }
 
     /// Advances the reacted fractions to time `t` (they never fall).
@@ -370,13 +369,16 @@ impl<const D: usize> Solver<D> {
         loop {
             let list = self.neighbors.as_ref().expect("built above");
             let p = &self.particles;
-            let solve = |i: usize| -> Result<DensitySolution, Breakdown> {
+            let fraction = p.burn_fraction.as_deref();
+            let solve = |i: usize| -> DensitySolution {
                 let mut outgrown: f64 = 0.0;
                 let mut sums = |h: f64| {
                     if SUPPORT * h > list.radius(i) {
                         outgrown = outgrown.max(h);
                     }
-                    let masses = list.row(i).map(|(j, r)| (p.m[j], r));
+                    let masses = list
+                        .row(i, &p.x, &config.domain)
+                        .map(|(j, _, r)| (p.m[j], r));
                     smoothing::density_sums(&kernel, p.m[i], masses, h)
                 };
                 let solution = match config.effects.adaptive_h {
@@ -388,33 +390,42 @@ impl<const D: usize> Solver<D> {
                     }
                 };
                 match solution {
-                    _ if outgrown > 0.0 => Ok(DensitySolution::Outgrown(outgrown)),
-                    Some((state, iterations)) => Ok(DensitySolution::Solved(state, iterations)),
-                    None => Err(self.breakdown(
-                        i,
-                        "h",
-                        p.h[i],
-                        "smoothing length iteration did not converge",
-                    )),
+                    _ if outgrown > 0.0 => DensitySolution::Outgrown(outgrown),
+                    Some((state, iterations)) => {
+                        let (pressure, sound_speed) = pressure_and_sound_speed(
+                            &config,
+                            state.rho,
+                            p.e[i],
+                            fraction.map(|f| f[i]),
+                        );
+                        DensitySolution::Solved {
+                            state,
+                            pressure,
+                            sound_speed,
+                            iterations,
+                        }
+                    }
+                    None => DensitySolution::Unsettled,
                 }
             };
-            let states = (0..n)
+            let solutions: Vec<DensitySolution> = (0..n)
                 .into_par_iter()
                 .with_min_len(CHUNK)
                 .map(solve)
-                .collect::<Result<Vec<_>, _>>()?;
+                .collect();
             // The h each particle needs covered (0 when it is), mirrors after their sources.
-            let mut outgrown: Vec<f64> = states
+            let mut outgrown: Vec<f64> = solutions
                 .iter()
-                .map(|state| match state {
+                .map(|solution| match solution {
                     DensitySolution::Outgrown(h) => *h,
-                    DensitySolution::Solved(..) => 0.0,
+                    _ => 0.0,
                 })
                 .collect();
             for (k, &source) in mirror_sources.iter().enumerate() {
-                let h = match states[source as usize] {
-                    DensitySolution::Outgrown(h)
-                    | DensitySolution::Solved(smoothing::DensityState { h, .. }, _) => h,
+                let h = match solutions[source as usize] {
+                    DensitySolution::Outgrown(h) => h,
+                    DensitySolution::Solved { state, .. } => state.h,
+                    DensitySolution::Unsettled => 0.0,
                 };
                 outgrown.push(if SUPPORT * h > list.radius(n + k) {
                     h
@@ -423,15 +434,51 @@ impl<const D: usize> Solver<D> {
                 });
             }
             if outgrown.iter().all(|&h| h == 0.0) {
-                let particles = &mut self.particles;
-                for (i, state) in states.into_iter().enumerate() {
-                    if let DensitySolution::Solved(state, iterations) = state {
-                        particles.h[i] = state.h;
-                        particles.rho[i] = state.rho;
-                        particles.omega[i] = state.omega;
-                        self.counters.adaptive_h.evaluations += iterations as u64;
-                    }
+                if let Some(i) = solutions
+                    .iter()
+                    .position(|s| matches!(s, DensitySolution::Unsettled))
+                {
+                    return Err(self.breakdown(
+                        i,
+                        "h",
+                        p.h[i],
+                        "smoothing length iteration did not converge",
+                    ));
                 }
+                let Particles {
+                    h,
+                    rho,
+                    omega,
+                    p,
+                    c,
+                    ..
+                } = &mut self.particles;
+                let iterations: usize = (
+                    &mut h[..n],
+                    &mut rho[..n],
+                    &mut omega[..n],
+                    &mut p[..n],
+                    &mut c[..n],
+                    &solutions,
+                )
+                    .into_par_iter()
+                    .with_min_len(CHUNK)
+                    .map(|(h, rho, omega, p, c, solution)| {
+                        let DensitySolution::Solved {
+                            state,
+                            pressure,
+                            sound_speed,
+                            iterations,
+                        } = *solution
+                        else {
+                            unreachable!("every particle solved");
+                        };
+                        (*h, *rho, *omega, *p, *c) =
+                            (state.h, state.rho, state.omega, pressure, sound_speed);
+                        iterations
+                    })
+                    .sum();
+                self.counters.adaptive_h.evaluations += iterations as u64;
                 break;
             }
             rebuilds += 1;
@@ -452,7 +499,6 @@ impl<const D: usize> Solver<D> {
             self.timings.neighbors += started.elapsed().as_secs_f64();
         }
         self.particles.refresh_copies(n, &mirror_sources);
-        self.update_eos();
         self.timings.density += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
@@ -469,7 +515,7 @@ impl<const D: usize> Solver<D> {
                 .map(|i| {
                     let mut rate = 0.0;
                     let mut pairs = 0;
-                    for (j, r) in interacting(list, &p.h, i) {
+                    for (j, _, r) in interacting(list, &p.x, &p.h, &config.domain, i) {
                         let f_mean =
                             0.5 * (kernel.derivative(r, p.h[i]) + kernel.derivative(r, p.h[j]));
                         let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
@@ -533,52 +579,63 @@ impl<const D: usize> Solver<D> {
             .with_min_len(CHUNK)
             .map(|(&p, &omega, &rho)| p / (omega * rho * rho))
             .collect();
-        let rates: Vec<(Vector<D>, f64, f64, u64)> = (0..n)
+        let kernels: Vec<KernelAt<D>> =
+            p.h.par_iter()
+                .with_min_len(CHUNK)
+                .map(|&h| kernel.at(h))
+                .collect();
+        let Particles {
+            x,
+            v,
+            m,
+            rho,
+            h,
+            c,
+            a,
+            dedt,
+            signal,
+            ..
+        } = &mut self.particles;
+        let (x, v, m, rho, h, c) = (&*x, &*v, &*m, &*rho, &*h, &*c);
+        let viscous_pairs: u64 = (&mut a[..n], &mut dedt[..n], &mut signal[..n])
             .into_par_iter()
+            .enumerate()
             .with_min_len(CHUNK)
-            .map(|i| {
+            .map(|(i, (a_i, dedt_i, signal_i))| {
                 let pressure_i = pressure_terms[i];
                 let mut a = Vector::zero();
                 let mut dedt = 0.0;
-                let mut signal = p.c[i];
+                let mut signal = c[i];
                 let mut viscous_pairs = 0;
-                for (j, r) in interacting(list, &p.h, i) {
-                    let dx = config.domain.separation(&p.x[i], &p.x[j]);
+                for (j, dx, r) in interacting(list, x, h, &config.domain, i) {
                     if r == 0.0 {
                         continue;
                     }
                     let unit = dx * (1.0 / r);
-                    let f_i = kernel.derivative(r, p.h[i]);
-                    let f_j = kernel.derivative(r, p.h[j]);
+                    let f_i = kernels[i].derivative(r);
+                    let f_j = kernels[j].derivative(r);
                     let pressure_j = pressure_terms[j];
-                    let w = (p.v[i] - p.v[j]).dot(&unit);
-                    a -= unit * (p.m[j] * (pressure_i * f_i + pressure_j * f_j));
-                    dedt += p.m[j] * pressure_i * f_i * w;
+                    let w = (v[i] - v[j]).dot(&unit);
+                    a -= unit * (m[j] * (pressure_i * f_i + pressure_j * f_j));
+                    dedt += m[j] * pressure_i * f_i * w;
                     match viscosity {
                         Some(visc) => {
-                            signal = signal.max(visc.signal_speed(w, p.c[i], p.c[j]));
+                            signal = signal.max(visc.signal_speed(w, c[i], c[j]));
                             if w < 0.0 {
-                                let pi = visc.pi(w, p.c[i], p.c[j], 0.5 * (p.rho[i] + p.rho[j]));
+                                let pi = visc.pi(w, c[i], c[j], 0.5 * (rho[i] + rho[j]));
                                 let f_mean = 0.5 * (f_i + f_j);
-                                a -= unit * (p.m[j] * pi * f_mean);
-                                dedt += 0.5 * p.m[j] * pi * w * f_mean;
+                                a -= unit * (m[j] * pi * f_mean);
+                                dedt += 0.5 * m[j] * pi * w * f_mean;
                                 viscous_pairs += 1;
                             }
                         }
-                        None => signal = signal.max(p.c[i] + p.c[j] - w.min(0.0)),
+                        None => signal = signal.max(c[i] + c[j] - w.min(0.0)),
                     }
                 }
-                (a, dedt, signal, viscous_pairs)
+                (*a_i, *dedt_i, *signal_i) = (a, dedt, signal);
+                viscous_pairs
             })
-            .collect();
-        let mut viscous_pairs = 0;
-        let particles = &mut self.particles;
-        for (i, (a, dedt, signal, pairs)) in rates.into_iter().enumerate() {
-            particles.a[i] = a;
-            particles.dedt[i] = dedt;
-            particles.signal[i] = signal;
-            viscous_pairs += pairs;
-        }
+            .sum();
         self.counters.viscosity.evaluations += viscous_pairs;
     }
 
@@ -697,22 +754,49 @@ impl<const D: usize> Solver<D> {
     }
 }
 
-/// One particle's density solve: its state and the Newton iterations used,
-/// or the smoothing length it tried that its neighbour row does not cover.
+/// One particle's density solve: its state, pressure and sound speed and the
+/// Newton iterations used; or the smoothing length it tried that its
+/// neighbour row does not cover; or an iteration that did not settle.
+#[derive(Clone, Copy)]
 enum DensitySolution {
-    Solved(smoothing::DensityState, usize),
+    Solved {
+        state: smoothing::DensityState,
+        pressure: f64,
+        sound_speed: f64,
+        iterations: usize,
+    },
     Outgrown(f64),
+    Unsettled,
 }
 
-/// The particles that interact with i, r < 2 max(h_i, h_j), and their distances.
+/// (p, c) of one particle from its ρ and e; under a burn the pressure mixes
+/// reacted and unreacted explosive by the reacted fraction. The sound speed
+/// stays the products' so that the time step is ready for the front.
+#[inline]
+fn pressure_and_sound_speed<const D: usize>(
+    config: &SolverConfig<D>,
+    rho: f64,
+    e: f64,
+    fraction: Option<f64>,
+) -> (f64, f64) {
+    let (p, c) = config.eos.pressure_and_sound_speed(rho, e);
+    match (config.effects.burn, fraction) {
+        (Some(burn), Some(f)) => (burn.pressure(p, f), c),
+        _ => (p, c),
+    }
+}
+
+/// The particles j that interact with i, r < 2 max(h_i, h_j), with x_i − x_j and r.
 fn interacting<'a, const D: usize>(
     list: &'a NeighborList<D>,
+    x: &'a [Vector<D>],
     h: &'a [f64],
+    domain: &'a Domain<D>,
     i: usize,
-) -> impl Iterator<Item = (usize, f64)> + 'a {
+) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
     let h_i = h[i];
-    list.row(i)
-        .filter(move |&(j, r)| r < SUPPORT * h_i.max(h[j]))
+    list.row(i, x, domain)
+        .filter(move |&(j, _, r)| r < SUPPORT * h_i.max(h[j]))
 }
 
 /// Candidates reach this factor times the support: the skin adds half the

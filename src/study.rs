@@ -103,6 +103,10 @@ pub struct Gate {
     /// Largest acceptable L1 error per quantity name, at every particle count.
     #[serde(default)]
     pub max_error: BTreeMap<String, f64>,
+    /// Largest acceptable |figure| per figure of merit of the reference
+    /// (such as `peak_p_error_t10us`), at the sweep's largest particle count.
+    #[serde(default)]
+    pub max_figure: BTreeMap<String, f64>,
     /// Largest acceptable relative energy error.
     pub max_energy_error: f64,
 }
@@ -219,6 +223,14 @@ impl Study {
             ("gate.max_error", &spec.gate.max_error),
             ("cost_target", &spec.cost_target),
         ];
+        for (name, value) in &spec.gate.max_figure {
+            if !(value.is_finite() && *value >= 0.0) {
+                return Err(fail(
+                    &format!("gate.max_figure.{name}"),
+                    format!("the bound must be a finite number ≥ 0 (got {value})"),
+                ));
+            }
+        }
         for (table, entries) in thresholds {
             for (name, value) in entries {
                 let key = format!("{table}.{name}");
@@ -580,6 +592,19 @@ impl StudyOutcome {
                             s.particles,
                             quantity.name()
                         ));
+                    }
+                }
+            }
+            if let Some(finest) = rows.last() {
+                for (name, &bound) in &gate.max_figure {
+                    let n = finest.summary.particles;
+                    match finest.summary.figures.get(name) {
+                        Some(value) if value.abs() <= bound => {}
+                        Some(value) => failures.push(format!(
+                            "{variant} N={n}: |{name}| = {:e} exceeds {bound:e}",
+                            value.abs()
+                        )),
+                        None => failures.push(format!("{variant} N={n}: no figure {name}")),
                     }
                 }
             }

@@ -36,3 +36,8 @@ fn sod() {
 fn sedov() {
     gate("sedov");
 }
+
+#[test]
+fn tnt() {
+    gate("tnt");
+}

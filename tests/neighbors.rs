@@ -505,8 +505,19 @@ fn oracle_row<const D: usize>(
     row
 }
 
-fn sorted_row<const D: usize>(list: &NeighborList<D>, i: usize) -> Vec<(usize, f64)> {
-    let mut row: Vec<(usize, f64)> = list.row(i).collect();
+fn sorted_row<const D: usize>(
+    list: &NeighborList<D>,
+    positions: &[Vector<D>],
+    domain: &Domain<D>,
+    i: usize,
+) -> Vec<(usize, f64)> {
+    let mut row: Vec<(usize, f64)> = list
+        .row(i, positions, domain)
+        .map(|(j, dx, r)| {
+            assert_eq!(dx, domain.separation(&positions[i], &positions[j]));
+            (j, r)
+        })
+        .collect();
     row.sort_by_key(|&(j, _)| j);
     row
 }
@@ -546,7 +557,7 @@ fn check_neighbor_list<const D: usize>(
         pairs += expected.len();
         one_sided += expected.iter().filter(|&&(_, r)| r >= reach[i]).count();
         same_rows(
-            &sorted_row(&list, i),
+            &sorted_row(&list, &positions, &domain, i),
             &expected,
             &format!("{label}, row {i}"),
         );
@@ -577,7 +588,7 @@ fn check_neighbor_list<const D: usize>(
     );
     for i in 0..n {
         assert!(list.radius(i) >= reach[i] - 2.0 * step && list.radius(i) < reach[i]);
-        let found = sorted_row(&list, i);
+        let found = sorted_row(&list, &moved, &domain, i);
         for &(j, r) in &found {
             let exact = domain.separation(&moved[i], &moved[j]).norm();
             assert!(

@@ -175,3 +175,54 @@ fn significant_figures() {
     assert_eq!(significant(-0.004551, 3), "-0.00455");
     assert_eq!(significant(12.34, 3), "12.3");
 }
+
+#[test]
+fn the_gate_bounds_figures_of_merit_at_the_largest_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = common::studies().join("tnt.toml");
+    let study_with = |bounds: &str| {
+        let text = format!(
+            "name = \"tiny_tnt\"\ntitle = \"tiny TNT\"\nscene = {:?}\ncounts = [100, 200]\n\
+             quick_counts = [100, 200]\nquantities = [\"p\"]\n[gate]\nmax_figure = {{ {bounds} }}\n\
+             max_energy_error = 1.0\n",
+            scene.to_string_lossy()
+        );
+        let path = dir.path().join("tiny_tnt.study.toml");
+        std::fs::write(&path, text).unwrap();
+        Study::load(&path).unwrap()
+    };
+    let out = dir.path().join("out");
+    let loose = sweep(&study_with("peak_p_error_t10us = 1.0"), &out);
+    let figure = loose.cases[1].summary.figures["peak_p_error_t10us"];
+    assert!(
+        !loose.gate_failures().iter().any(|f| f.contains("figure")),
+        "{:?}",
+        loose.gate_failures()
+    );
+    let tight = study_with("peak_p_error_t10us = 1e-9, no_such_figure = 1.0");
+    let failures = sweep(&tight, &out).gate_failures();
+    assert!(
+        failures.contains(&format!(
+            "cubic N=200: |peak_p_error_t10us| = {:e} exceeds 1e-9",
+            figure.abs()
+        )),
+        "{failures:?}"
+    );
+    assert!(
+        failures.contains(&"cubic N=200: no figure no_such_figure".to_string()),
+        "{failures:?}"
+    );
+}
+
+#[test]
+fn a_negative_figure_bound_is_refused() {
+    let message = load_error(&GOOD.replace(
+        "max_energy_error",
+        "max_figure = { peak_p_error_t10us = -0.1 }\nmax_energy_error",
+    ));
+    assert!(
+        message.contains("tiny.study.toml: key `gate.max_figure.peak_p_error_t10us`"),
+        "{message}"
+    );
+    assert!(message.contains("finite number ≥ 0"), "{message}");
+}

@@ -42,19 +42,47 @@ fn detonation_at_2000_particles_reaches_the_cj_peaks() {
         .all(|v| v.is_finite() && *v >= 0.0));
 }
 
+/// The explosive more than 20 h ahead of the front stays at rest and
+/// unreacted, to 1e-4 of the CJ scales (the stiff unreacted state carries a
+/// faint precursor, 1e-4 p_CJ at 11 h ahead); the reacted fraction is 1
+/// more than 6 h behind the front.
 #[test]
-fn profile_error_falls_from_500_to_2000_particles() {
-    let l1_p = |n| {
-        simulation::run(&common::scene("tnt.toml", n), |_, _| {})
-            .unwrap()
-            .summary
-            .figures["l1_p_t10us"]
-    };
-    let (coarse, fine) = (l1_p(500), l1_p(2000));
-    assert!(
-        fine < 0.6 * coarse,
-        "L1(p) at 10 us: {coarse:e} at N=500, {fine:e} at N=2000"
-    );
+fn explosive_ahead_of_the_front_stays_at_rest() {
+    let outcome = simulation::run(&common::scene("tnt.toml", 1000), |_, _| {}).unwrap();
+    let snapshot = outcome
+        .snapshots
+        .iter()
+        .find(|s| (s.time - 5e-6).abs() < 1e-12)
+        .unwrap();
+    let front = 6918.2 * snapshot.time;
+    let h = outcome.summary.mean_h;
+    let fraction = &snapshot
+        .extra
+        .iter()
+        .find(|e| e.0 == "burn_fraction")
+        .unwrap()
+        .1;
+    let mut ahead = 0;
+    for (i, &f) in fraction.iter().enumerate() {
+        let x = snapshot.x[0][i].abs();
+        if x > front + 20.0 * h {
+            ahead += 1;
+            assert!(
+                snapshot.p[i].abs() <= 1e-4 * 21e9,
+                "p = {} at x = {x}",
+                snapshot.p[i]
+            );
+            assert!(
+                snapshot.v[0][i].abs() <= 1e-4 * 1856.0,
+                "v = {} at x = {x}",
+                snapshot.v[0][i]
+            );
+            assert!(f <= 1e-4, "F = {f} at x = {x}");
+        } else if x < front - 6.0 * h {
+            assert_eq!(f, 1.0, "F at x = {x}");
+        }
+    }
+    assert!(ahead > 400, "only {ahead} particles ahead of the front");
 }
 
 #[test]

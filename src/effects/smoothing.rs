@@ -37,11 +37,12 @@ pub fn density_sums<const D: usize>(
     neighbours: impl Iterator<Item = (f64, f64)>,
     h: f64,
 ) -> (f64, f64) {
-    let (w0, dw0) = kernel.value_and_h_derivative(0.0, h);
+    let kernel = kernel.at(h);
+    let (w0, dw0) = kernel.value_and_h_derivative(0.0);
     let mut rho = own_mass * w0;
     let mut drho_dh = own_mass * dw0;
     for (m, r) in neighbours {
-        let (w, dw) = kernel.value_and_h_derivative(r, h);
+        let (w, dw) = kernel.value_and_h_derivative(r);
         rho += m * w;
         drho_dh += m * dw;
     }
