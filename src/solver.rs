@@ -145,7 +145,6 @@ impl<const D: usize> Solver<D> {
             neighbor_list_builds: 0,
         };
         solver.compute_rates(0.0)?;
-        solver.update_eos();
         solver.check_state()?;
         solver.dt_next = solver.stable_time_step()?;
         solver.dt_first = solver.dt_next;
@@ -357,14 +356,64 @@ impl<const D: usize> Solver<D> {
                 })
             });
         if !kept {
-            self.rebuild_neighbors(&vec![0.0; h.len()]);
+            self.rebuild_neighbors(h.clone());
         }
         self.timings.neighbors += started.elapsed().as_secs_f64();
 
-        // Density and smoothing length. A support that outgrows what the
-        // list covers (its own, or a mirror's) rebuilds the list wide enough
-        // for the largest h tried, and every particle solves again.
         let started = Instant::now();
+        self.solve_densities(n, &mirror_sources)?;
+        self.particles.refresh_copies(n, &mirror_sources);
+        self.timings.density += started.elapsed().as_secs_f64();
+
+        let started = Instant::now();
+        self.compute_forces(n);
+        self.timings.forces += started.elapsed().as_secs_f64();
+
+        let started = Instant::now();
+        if let Some(conduction) = config.effects.conduction {
+            let list = self.neighbors.as_ref().expect("built above");
+            let p = &self.particles;
+            let rates: Vec<(f64, u64)> = (0..n)
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .map(|i| {
+                    let mut rate = 0.0;
+                    let mut pairs = 0;
+                    for (j, _, r) in interacting(list, &p.x, &p.h, &config.domain, i) {
+                        let f_mean =
+                            0.5 * (kernel.derivative(r, p.h[i]) + kernel.derivative(r, p.h[j]));
+                        let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
+                        rate += p.m[j]
+                            * conduction
+                                .pair_rate(p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
+                        pairs += 1;
+                    }
+                    (rate, pairs)
+                })
+                .collect();
+            let particles = &mut self.particles;
+            let stored = particles
+                .conduction_rate
+                .as_mut()
+                .expect("allocated with the effect");
+            for (i, &(rate, pairs)) in rates.iter().enumerate() {
+                particles.dedt[i] += rate;
+                stored[i] = rate;
+                self.counters.conduction.evaluations += pairs;
+            }
+        }
+        self.timings.effects += started.elapsed().as_secs_f64();
+        self.particles.truncate(n);
+        Ok(())
+    }
+
+    /// Density, smoothing length, Ω, pressure and sound speed of the first
+    /// `n` particles. A support that outgrows what the list covers (its own,
+    /// or a mirror's) rebuilds the list wide enough for the largest h tried,
+    /// and every particle solves again.
+    fn solve_densities(&mut self, n: usize, mirror_sources: &[u32]) -> Result<(), Breakdown> {
+        let config = self.config;
+        let kernel = config.kernel;
         let mut rebuilds = 0;
         loop {
             let list = self.neighbors.as_ref().expect("built above");
@@ -479,7 +528,7 @@ impl<const D: usize> Solver<D> {
                     })
                     .sum();
                 self.counters.adaptive_h.evaluations += iterations as u64;
-                break;
+                return Ok(());
             }
             rebuilds += 1;
             if rebuilds > MAX_REBUILDS {
@@ -494,53 +543,19 @@ impl<const D: usize> Solver<D> {
                     "smoothing length keeps outgrowing its neighbour list",
                 ));
             }
-            let started = Instant::now();
-            self.rebuild_neighbors(&outgrown);
-            self.timings.neighbors += started.elapsed().as_secs_f64();
-        }
-        self.particles.refresh_copies(n, &mirror_sources);
-        self.timings.density += started.elapsed().as_secs_f64();
-
-        let started = Instant::now();
-        self.compute_forces(n);
-        self.timings.forces += started.elapsed().as_secs_f64();
-
-        let started = Instant::now();
-        if let Some(conduction) = config.effects.conduction {
-            let list = self.neighbors.as_ref().expect("built above");
-            let p = &self.particles;
-            let rates: Vec<(f64, u64)> = (0..n)
-                .into_par_iter()
-                .with_min_len(CHUNK)
-                .map(|i| {
-                    let mut rate = 0.0;
-                    let mut pairs = 0;
-                    for (j, _, r) in interacting(list, &p.x, &p.h, &config.domain, i) {
-                        let f_mean =
-                            0.5 * (kernel.derivative(r, p.h[i]) + kernel.derivative(r, p.h[j]));
-                        let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
-                        rate += p.m[j]
-                            * conduction
-                                .pair_rate(p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
-                        pairs += 1;
-                    }
-                    (rate, pairs)
-                })
+            // Outgrown particles need their tried h covered, the rest their own.
+            let h_covered = outgrown
+                .iter()
+                .zip(&self.particles.h)
+                .map(|(&tried, &h)| tried.max(h))
                 .collect();
-            let particles = &mut self.particles;
-            let stored = particles
-                .conduction_rate
-                .as_mut()
-                .expect("allocated with the effect");
-            for (i, &(rate, pairs)) in rates.iter().enumerate() {
-                particles.dedt[i] += rate;
-                stored[i] = rate;
-                self.counters.conduction.evaluations += pairs;
-            }
+            let started = Instant::now();
+            self.rebuild_neighbors(h_covered);
+            let seconds = started.elapsed().as_secs_f64();
+            // counted as neighbour time, not density time
+            self.timings.neighbors += seconds;
+            self.timings.density -= seconds;
         }
-        self.timings.effects += started.elapsed().as_secs_f64();
-        self.particles.truncate(n);
-        Ok(())
     }
 
     /// The radius a particle with smoothing length h gathers candidates
@@ -554,14 +569,15 @@ impl<const D: usize> Solver<D> {
         (SUPPORT * h * skin_factor::<D>()).min(half_box)
     }
 
-    /// A fresh neighbour list at the current positions, each particle
-    /// reaching for the larger of its h and `h_needed`.
-    fn rebuild_neighbors(&mut self, h_needed: &[f64]) {
-        let p = &self.particles;
-        let reach = (0..p.len())
-            .map(|i| self.reach(p.h[i].max(h_needed[i])))
-            .collect();
-        self.neighbors = Some(NeighborList::build(&p.x, &self.config.domain, reach));
+    /// A fresh neighbour list at the current positions that covers
+    /// smoothing length `h_covered[i]` for each particle.
+    fn rebuild_neighbors(&mut self, h_covered: Vec<f64>) {
+        let reach = h_covered.into_iter().map(|h| self.reach(h)).collect();
+        self.neighbors = Some(NeighborList::build(
+            &self.particles.x,
+            &self.config.domain,
+            reach,
+        ));
         self.neighbor_list_builds += 1;
     }
 
