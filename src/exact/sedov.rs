@@ -486,17 +486,13 @@ impl Similarity {
                 if h < 1e-300 {
                     return Err(fail("step size underflow"));
                 }
-                h *= if err.is_finite() {
-                    (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
-                } else {
-                    0.25
-                };
+                h *= step_factor_after_rejection(err);
                 continue;
             }
             tau += h;
             y = y_new;
             k1 = k7;
-            h *= (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+            h *= step_factor_after_acceptance(err);
             let s = -tau;
             let l = self.local(s, y[0], w_new, v_new, y[1]);
             record(&mut nodes, s, &l);
@@ -555,17 +551,13 @@ impl Similarity {
                     if h < 1e-300 {
                         return Err(fail("step size underflow near the vacuum edge"));
                     }
-                    h *= if err.is_finite() {
-                        (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
-                    } else {
-                        0.25
-                    };
+                    h *= step_factor_after_rejection(err);
                     continue;
                 }
                 q += h;
                 z = z_new;
                 k1 = k7;
-                h *= (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+                h *= step_factor_after_acceptance(err);
                 let (v, w, x) = from_q(q);
                 record(&mut nodes, z[0], &self.local(z[0], x.ln(), w, v, z[1]));
                 if q >= Q_END * (1.0 - 1e-12) {
@@ -610,6 +602,21 @@ struct Nodes {
     s: Vec<f64>,
     value: Vec<[f64; 3]>,
     slope: Vec<[f64; 3]>,
+}
+
+/// Step-size control of the 5th-order pair, err ~ h⁵: shrink a rejected
+/// step (by a quarter when the error is not even finite)...
+fn step_factor_after_rejection(err: f64) -> f64 {
+    if err.is_finite() {
+        (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
+    } else {
+        0.25
+    }
+}
+
+/// ...and let an accepted one grow, at most fivefold.
+fn step_factor_after_acceptance(err: f64) -> f64 {
+    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
 }
 
 /// One Dormand–Prince 5(4) step of size `h` from `(t, y)` with `k1 = f(t, y)`:
