@@ -131,16 +131,15 @@ pub fn run(scene: &Scene, progress: impl FnMut(f64, u64)) -> Result<RunOutcome, 
     }
 }
 
-/// Runs `f` on a pool of `threads` threads (the global pool when `None`).
+/// Runs `f` on a pool of `threads` threads (one per core when `None`).
+/// The caller's thread works in the pool: a step's loops are short, and a
+/// caller outside the pool would sleep and be woken at each one of them.
 pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
-    match threads {
-        Some(k) => rayon::ThreadPoolBuilder::new()
-            .num_threads(k)
-            .build()
-            .expect("thread pool")
-            .install(f),
-        None => f(),
-    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .expect("thread pool")
+        .install(f)
 }
 
 fn run_in<const D: usize>(
