@@ -17,9 +17,9 @@ pub struct NeighborList<const D: usize> {
     anchor: Vec<Vector<D>>,
     /// The radius each particle gathered at the build.
     reach: Vec<f64>,
-    /// What is left of each reach after the motion since the build: every
-    /// particle closer than `radius[i]` to i is in i's row.
-    radius: Vec<f64>,
+    /// How far each particle moved since the build, and the farthest any did.
+    moved: Vec<f64>,
+    farthest: f64,
     /// Row i is `index[start[i]..start[i + 1]]`.
     start: Vec<usize>,
     index: Vec<u32>,
@@ -86,7 +86,8 @@ impl<const D: usize> NeighborList<D> {
         }
         Self {
             anchor: positions.to_vec(),
-            radius: reach.clone(),
+            moved: vec![0.0; n],
+            farthest: 0.0,
             reach,
             start,
             index: rows.concat(),
@@ -112,27 +113,30 @@ impl<const D: usize> NeighborList<D> {
         if positions.len() != self.len() {
             return false;
         }
-        let moved: Vec<f64> = (positions, &self.anchor)
+        // needed(i) ≤ radius(i) for all i ⟺ farthest ≤ min_i (reach_i − moved_i − needed(i)),
+        // so one pass finds both sides.
+        let (farthest, slack) = (&mut self.moved, positions, &self.anchor, &self.reach)
             .into_par_iter()
+            .enumerate()
             .with_min_len(CHUNK)
-            .map(|(x, x0)| domain.separation(x, x0).norm())
-            .collect();
-        // r(build) ≤ r(now) + moved_i + moved_j, and moved_j ≤ the largest.
-        let farthest = moved.iter().cloned().fold(0.0, f64::max);
-        (&mut self.radius, &self.reach, &moved)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .for_each(|(radius, &reach, &moved)| *radius = reach - moved - farthest);
-        (0..self.len())
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .all(|i| needed(i) <= self.radius[i])
+            .map(|(i, (moved, x, x0, &reach))| {
+                *moved = domain.separation(x, x0).norm();
+                (*moved, reach - *moved - needed(i))
+            })
+            .reduce(
+                || (0.0, f64::INFINITY),
+                |(far_a, slack_a), (far_b, slack_b)| (far_a.max(far_b), slack_a.min(slack_b)),
+            );
+        self.farthest = farthest;
+        farthest <= slack
     }
 
-    /// Every particle closer than this to i is in i's row.
+    /// Every particle closer than this to i is in i's row: what is left of
+    /// its reach after the motion since the build, since
+    /// r(build) ≤ r(now) + moved_i + moved_j and moved_j ≤ the farthest.
     #[inline]
     pub fn radius(&self, i: usize) -> f64 {
-        self.radius[i]
+        self.reach[i] - self.moved[i] - self.farthest
     }
 
     /// Particle i's candidates j with x_i − x_j and |x_i − x_j| at `positions`.

@@ -12,6 +12,7 @@ use crate::kernel::{Kernel, KernelAt, SUPPORT};
 use crate::neighbor_list::NeighborList;
 use crate::particles::Particles;
 use crate::space::Vector;
+use rayon::iter::Either;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -79,8 +80,10 @@ pub struct Breakdown {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseTimings {
     pub neighbors: f64,
+    /// The density pass, with the EOS and the reacted fraction of a burn.
     pub density: f64,
     pub forces: f64,
+    /// Pairwise effects beyond the forces (conduction).
     pub effects: f64,
     pub integration: f64,
 }
@@ -117,6 +120,10 @@ pub struct Solver<const D: usize> {
     /// Kept across steps while it covers every support.
     neighbors: Option<NeighborList<D>>,
     neighbor_list_builds: u64,
+    /// Per particle (mirrors included), from the density pass for the forces.
+    force_terms: Vec<ForceTerms<D>>,
+    /// Per particle, the h a density solve tried beyond its row (0 if none).
+    outgrown: Vec<f64>,
 }
 
 impl<const D: usize> Solver<D> {
@@ -143,10 +150,11 @@ impl<const D: usize> Solver<D> {
             timings: PhaseTimings::default(),
             neighbors: None,
             neighbor_list_builds: 0,
+            force_terms: Vec::new(),
+            outgrown: Vec::new(),
         };
         solver.compute_rates(0.0)?;
-        solver.check_state()?;
-        solver.dt_next = solver.stable_time_step()?;
+        solver.dt_next = solver.audit()?;
         solver.dt_first = solver.dt_next;
         Ok(solver)
     }
@@ -191,7 +199,7 @@ impl<const D: usize> Solver<D> {
             progress(self);
         }
         self.update_eos();
-        self.check_state()
+        self.audit().map(|_| ())
     }
 
     /// One step of the stable size, shortened so as to land on `t_stop`
@@ -260,8 +268,7 @@ impl<const D: usize> Solver<D> {
         self.time += dt;
         self.steps += 1;
         self.timings.integration += started.elapsed().as_secs_f64();
-        self.check_state()?;
-        self.dt_next = self.stable_time_step()?;
+        self.dt_next = self.audit()?;
         Ok(())
     }
 
@@ -277,22 +284,6 @@ impl<const D: usize> Solver<D> {
             .for_each(|(i, (p, c, &rho, &e))| {
                 (*p, *c) = pressure_and_sound_speed(&config, rho, e, fraction.map(|f| f[i]))
             });
-    }
-
-    /// Advances the reacted fractions to time `t` (they never fall).
-    fn update_burn(&mut self, t: f64) {
-        let Some(burn) = self.config.effects.burn else {
-            return;
-        };
-        let p = &mut self.particles;
-        let (Some(light), Some(fraction)) = (&p.light_time, &mut p.burn_fraction) else {
-            unreachable!("allocated with the effect");
-        };
-        (fraction, light, &p.h, &p.rho)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .for_each(|(f, &lit, &h, &rho)| *f = f.max(burn.fraction(t, lit, h, rho)));
-        self.counters.burn.evaluations += p.len() as u64;
     }
 
     /// Mirror copies of the particles within `reach` of a wall, reflected
@@ -340,13 +331,7 @@ impl<const D: usize> Solver<D> {
         let kernel = config.kernel;
 
         let started = Instant::now();
-        self.update_burn(t);
-        self.timings.effects += started.elapsed().as_secs_f64();
-
-        let started = Instant::now();
-        let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
-        self.check_periodic_reach(h_max)?;
-        let mirror_sources = self.append_mirrors(self.reach(h_max));
+        let mirror_sources = self.prepare_boundaries()?;
         // Mirrors are made afresh each evaluation, so their rows cannot be kept.
         let h = &self.particles.h;
         let kept = mirror_sources.is_empty()
@@ -361,8 +346,11 @@ impl<const D: usize> Solver<D> {
         self.timings.neighbors += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
-        self.solve_densities(n, &mirror_sources)?;
+        self.solve_densities(t, n, &mirror_sources)?;
         self.particles.refresh_copies(n, &mirror_sources);
+        for (k, &source) in mirror_sources.iter().enumerate() {
+            self.force_terms[n + k] = self.force_terms[source as usize];
+        }
         self.timings.density += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
@@ -407,144 +395,180 @@ impl<const D: usize> Solver<D> {
         Ok(())
     }
 
-    /// Density, smoothing length, Ω, pressure and sound speed of the first
-    /// `n` particles. A support that outgrows what the list covers (its own,
-    /// or a mirror's) rebuilds the list wide enough for the largest h tried,
-    /// and every particle solves again.
-    fn solve_densities(&mut self, n: usize, mirror_sources: &[u32]) -> Result<(), Breakdown> {
+    /// Periodic reach checked and wall mirrors made; returns the mirrors'
+    /// sources. An open domain needs neither, nor the largest h.
+    fn prepare_boundaries(&mut self) -> Result<Vec<u32>, Breakdown> {
+        if self
+            .config
+            .domain
+            .boundary
+            .iter()
+            .all(|&b| b == Boundary::Open)
+        {
+            return Ok(Vec::new());
+        }
+        let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
+        self.check_periodic_reach(h_max)?;
+        Ok(self.append_mirrors(self.reach(h_max)))
+    }
+
+    /// At time t, the reacted fraction (under a burn), density, smoothing
+    /// length, Ω, pressure, sound speed and force terms of the first `n`
+    /// particles, in one pass. A support that outgrows what the list covers
+    /// (its own, or a mirror's) rebuilds the list wide enough for the largest
+    /// h tried, and every particle solves again from where it got.
+    fn solve_densities(
+        &mut self,
+        t: f64,
+        n: usize,
+        mirror_sources: &[u32],
+    ) -> Result<(), Breakdown> {
         let config = self.config;
         let kernel = config.kernel;
+        let len = self.particles.len();
+        let placeholder = ForceTerms {
+            kernel: kernel.at(1.0),
+            pressure: 0.0,
+        };
+        self.force_terms.resize(len, placeholder);
+        self.outgrown.resize(len, 0.0);
         let mut rebuilds = 0;
         loop {
             let list = self.neighbors.as_ref().expect("built above");
-            let p = &self.particles;
-            let fraction = p.burn_fraction.as_deref();
-            let solve = |i: usize| -> DensitySolution {
-                let mut outgrown: f64 = 0.0;
-                let mut sums = |h: f64| {
-                    if SUPPORT * h > list.radius(i) {
-                        outgrown = outgrown.max(h);
-                    }
-                    let masses = list
-                        .row(i, &p.x, &config.domain)
-                        .map(|(j, _, r)| (p.m[j], r));
-                    smoothing::density_sums(&kernel, p.m[i], masses, h)
-                };
-                let solution = match config.effects.adaptive_h {
-                    Some(adaptive) => adaptive.solve::<D>(p.m[i], config.eta, p.h[i], sums),
-                    None => {
-                        let h = p.h[i];
-                        let (rho, _) = sums(h);
-                        Some((smoothing::DensityState { h, rho, omega: 1.0 }, 0))
-                    }
-                };
-                match solution {
-                    _ if outgrown > 0.0 => DensitySolution::Outgrown(outgrown),
-                    Some((state, iterations)) => {
-                        let (pressure, sound_speed) = pressure_and_sound_speed(
-                            &config,
-                            state.rho,
-                            p.e[i],
-                            fraction.map(|f| f[i]),
-                        );
-                        DensitySolution::Solved {
-                            state,
-                            pressure,
-                            sound_speed,
-                            iterations,
-                        }
-                    }
-                    None => DensitySolution::Unsettled,
-                }
+            let Particles {
+                x,
+                m,
+                e,
+                rho,
+                h,
+                p: pressure,
+                c,
+                omega,
+                light_time,
+                burn_fraction,
+                ..
+            } = &mut self.particles;
+            let (x, m, e, light_time) = (&*x, &*m, &*e, light_time.as_deref());
+            let fractions = match burn_fraction {
+                Some(f) => Either::Left(f[..n].par_iter_mut().map(Some)),
+                None => Either::Right((0..n).into_par_iter().map(|_| None)),
             };
-            let solutions: Vec<DensitySolution> = (0..n)
+            let status = (
+                &mut h[..n],
+                &mut rho[..n],
+                &mut omega[..n],
+                &mut pressure[..n],
+                &mut c[..n],
+                fractions,
+                &mut self.force_terms[..n],
+                &mut self.outgrown[..n],
+            )
                 .into_par_iter()
+                .enumerate()
                 .with_min_len(CHUNK)
-                .map(solve)
-                .collect();
-            // The h each particle needs covered (0 when it is), mirrors after their sources.
-            let mut outgrown: Vec<f64> = solutions
-                .iter()
-                .map(|solution| match solution {
-                    DensitySolution::Outgrown(h) => *h,
-                    _ => 0.0,
-                })
-                .collect();
+                .map(
+                    |(i, (h, rho, omega, p, c, mut fraction, terms, outgrown))| {
+                        // The reaction advances with the density of the last evaluation.
+                        if let (Some(burn), Some(f), Some(lit)) =
+                            (config.effects.burn, fraction.as_mut(), light_time)
+                        {
+                            **f = f.max(burn.fraction(t, lit[i], *h, *rho));
+                        }
+                        let mut tried: f64 = 0.0;
+                        let mut sums = |h: f64| {
+                            if SUPPORT * h > list.radius(i) {
+                                tried = tried.max(h);
+                            }
+                            let masses = list.row(i, x, &config.domain).map(|(j, _, r)| (m[j], r));
+                            smoothing::density_sums(&kernel, m[i], masses, h)
+                        };
+                        let solution = match config.effects.adaptive_h {
+                            Some(adaptive) => adaptive.solve::<D>(m[i], config.eta, *h, sums),
+                            None => {
+                                let (rho, _) = sums(*h);
+                                Some((
+                                    smoothing::DensityState {
+                                        h: *h,
+                                        rho,
+                                        omega: 1.0,
+                                    },
+                                    0,
+                                ))
+                            }
+                        };
+                        *outgrown = tried;
+                        match solution {
+                            _ if tried > 0.0 => DensityStatus::OUTGROWN,
+                            Some((state, iterations)) => {
+                                (*h, *rho, *omega) = (state.h, state.rho, state.omega);
+                                (*p, *c) = pressure_and_sound_speed(
+                                    &config,
+                                    *rho,
+                                    e[i],
+                                    fraction.as_deref().copied(),
+                                );
+                                *terms = ForceTerms {
+                                    kernel: kernel.at(*h),
+                                    pressure: *p / (*omega * *rho * *rho),
+                                };
+                                DensityStatus {
+                                    iterations,
+                                    ..DensityStatus::default()
+                                }
+                            }
+                            None => DensityStatus {
+                                unsettled: Some(i),
+                                ..DensityStatus::default()
+                            },
+                        }
+                    },
+                )
+                .reduce(DensityStatus::default, DensityStatus::merge);
+            // A mirror needs its source's h covered.
+            let mut outgrown = status.outgrown;
             for (k, &source) in mirror_sources.iter().enumerate() {
-                let h = match solutions[source as usize] {
-                    DensitySolution::Outgrown(h) => h,
-                    DensitySolution::Solved { state, .. } => state.h,
-                    DensitySolution::Unsettled => 0.0,
-                };
-                outgrown.push(if SUPPORT * h > list.radius(n + k) {
+                let s = source as usize;
+                let h = self.particles.h[s].max(self.outgrown[s]);
+                let list = self.neighbors.as_ref().expect("built above");
+                self.outgrown[n + k] = if SUPPORT * h > list.radius(n + k) {
+                    outgrown = true;
                     h
                 } else {
                     0.0
-                });
+                };
             }
-            if outgrown.iter().all(|&h| h == 0.0) {
-                if let Some(i) = solutions
-                    .iter()
-                    .position(|s| matches!(s, DensitySolution::Unsettled))
-                {
+            if !outgrown {
+                if let Some(i) = status.unsettled {
                     return Err(self.breakdown(
                         i,
                         "h",
-                        p.h[i],
+                        self.particles.h[i],
                         "smoothing length iteration did not converge",
                     ));
                 }
-                let Particles {
-                    h,
-                    rho,
-                    omega,
-                    p,
-                    c,
-                    ..
-                } = &mut self.particles;
-                let iterations: usize = (
-                    &mut h[..n],
-                    &mut rho[..n],
-                    &mut omega[..n],
-                    &mut p[..n],
-                    &mut c[..n],
-                    &solutions,
-                )
-                    .into_par_iter()
-                    .with_min_len(CHUNK)
-                    .map(|(h, rho, omega, p, c, solution)| {
-                        let DensitySolution::Solved {
-                            state,
-                            pressure,
-                            sound_speed,
-                            iterations,
-                        } = *solution
-                        else {
-                            unreachable!("every particle solved");
-                        };
-                        (*h, *rho, *omega, *p, *c) =
-                            (state.h, state.rho, state.omega, pressure, sound_speed);
-                        iterations
-                    })
-                    .sum();
-                self.counters.adaptive_h.evaluations += iterations as u64;
+                self.counters.adaptive_h.evaluations += status.iterations as u64;
+                if config.effects.burn.is_some() {
+                    self.counters.burn.evaluations += n as u64;
+                }
                 return Ok(());
             }
             rebuilds += 1;
             if rebuilds > MAX_REBUILDS {
-                let i = outgrown
+                let i = self
+                    .outgrown
                     .iter()
                     .position(|&h| h > 0.0)
                     .expect("some particle outgrew");
                 return Err(self.breakdown(
                     i,
                     "h",
-                    outgrown[i],
+                    self.outgrown[i],
                     "smoothing length keeps outgrowing its neighbour list",
                 ));
             }
             // Outgrown particles need their tried h covered, the rest their own.
-            let h_covered = outgrown
+            let h_covered = self
+                .outgrown
                 .iter()
                 .zip(&self.particles.h)
                 .map(|(&tried, &h)| tried.max(h))
@@ -585,21 +609,9 @@ impl<const D: usize> Solver<D> {
     /// Only the first `n` particles get rates; the rest are mirrors.
     fn compute_forces(&mut self, n: usize) {
         let config = self.config;
-        let kernel = config.kernel;
         let viscosity = config.effects.viscosity;
         let list = self.neighbors.as_ref().expect("built with the densities");
-        let p = &self.particles;
-        // p/(Ωρ²) of every particle, mirrors included, once rather than per pair.
-        let pressure_terms: Vec<f64> = (&p.p, &p.omega, &p.rho)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|(&p, &omega, &rho)| p / (omega * rho * rho))
-            .collect();
-        let kernels: Vec<KernelAt<D>> =
-            p.h.par_iter()
-                .with_min_len(CHUNK)
-                .map(|&h| kernel.at(h))
-                .collect();
+        let terms = &self.force_terms;
         let Particles {
             x,
             v,
@@ -618,7 +630,7 @@ impl<const D: usize> Solver<D> {
             .enumerate()
             .with_min_len(CHUNK)
             .map(|(i, (a_i, dedt_i, signal_i))| {
-                let pressure_i = pressure_terms[i];
+                let pressure_i = terms[i].pressure;
                 let mut a = Vector::zero();
                 let mut dedt = 0.0;
                 let mut signal = c[i];
@@ -628,9 +640,9 @@ impl<const D: usize> Solver<D> {
                         continue;
                     }
                     let unit = dx * (1.0 / r);
-                    let f_i = kernels[i].derivative(r);
-                    let f_j = kernels[j].derivative(r);
-                    let pressure_j = pressure_terms[j];
+                    let f_i = terms[i].kernel.derivative(r);
+                    let f_j = terms[j].kernel.derivative(r);
+                    let pressure_j = terms[j].pressure;
                     let w = (v[i] - v[j]).dot(&unit);
                     a -= unit * (m[j] * (pressure_i * f_i + pressure_j * f_j));
                     dedt += m[j] * pressure_i * f_i * w;
@@ -655,41 +667,16 @@ impl<const D: usize> Solver<D> {
         self.counters.viscosity.evaluations += viscous_pairs;
     }
 
-    /// The largest stable time step: the minimum over the particles of the
-    /// Courant, force and energy criteria.
-    fn stable_time_step(&self) -> Result<f64, Breakdown> {
+    /// Checks that every particle's state is physical (the first that is
+    /// not breaks the run) and returns the largest stable time step: the
+    /// minimum over the particles of the Courant, force and energy criteria.
+    fn audit(&self) -> Result<f64, Breakdown> {
         let control = self.config.time_step;
         let p = &self.particles;
-        let (dt, limiting) = (0..p.len())
+        let (fault, (dt, limiting)) = (0..p.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(|i| {
-                let mut dt = control.courant * p.h[i] / p.signal[i];
-                let a = p.a[i].norm();
-                if a > 0.0 {
-                    dt = dt.min(control.force * (p.h[i] / a).sqrt());
-                }
-                if p.dedt[i] < 0.0 {
-                    dt = dt.min(control.energy * p.e[i] / -p.dedt[i]);
-                }
-                (dt, i)
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-            .expect("at least one particle");
-        // A gas at rest and without pressure may take any step (dt = ∞).
-        if dt.is_nan() || dt <= COLLAPSE_FRACTION * self.dt_first {
-            return Err(self.breakdown(limiting, "dt", dt, "time step collapsed"));
-        }
-        Ok(dt)
-    }
-
-    /// The first particle whose state is not physical, if any.
-    fn check_state(&self) -> Result<(), Breakdown> {
-        let p = &self.particles;
-        let bad = (0..p.len())
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .find_map_first(|i| {
                 let checks: [(&'static str, f64, bool, &'static str); 5] = [
                     (
                         "rho",
@@ -722,15 +709,43 @@ impl<const D: usize> Solver<D> {
                         "non-finite velocity",
                     ),
                 ];
-                checks
+                let fault = checks
                     .into_iter()
                     .find(|check| !check.2)
-                    .map(|(quantity, value, _, reason)| (i, quantity, value, reason))
-            });
-        match bad {
-            Some((i, quantity, value, reason)) => Err(self.breakdown(i, quantity, value, reason)),
-            None => Ok(()),
+                    .map(|(quantity, value, _, reason)| (i, quantity, value, reason));
+                let mut dt = control.courant * p.h[i] / p.signal[i];
+                let a = p.a[i].norm();
+                if a > 0.0 {
+                    dt = dt.min(control.force * (p.h[i] / a).sqrt());
+                }
+                if p.dedt[i] < 0.0 {
+                    dt = dt.min(control.energy * p.e[i] / -p.dedt[i]);
+                }
+                (fault, (dt, i))
+            })
+            .reduce(
+                || (None, (f64::INFINITY, usize::MAX)),
+                |(fault_a, dt_a), (fault_b, dt_b)| {
+                    // the lowest index wins both, so any thread count agrees
+                    let fault = match (fault_a, fault_b) {
+                        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+                        (a, b) => a.or(b),
+                    };
+                    let dt = match dt_a.0.total_cmp(&dt_b.0).then(dt_a.1.cmp(&dt_b.1)) {
+                        std::cmp::Ordering::Greater => dt_b,
+                        _ => dt_a,
+                    };
+                    (fault, dt)
+                },
+            );
+        if let Some((i, quantity, value, reason)) = fault {
+            return Err(self.breakdown(i, quantity, value, reason));
         }
+        // A gas at rest and without pressure may take any step (dt = ∞).
+        if dt.is_nan() || dt <= COLLAPSE_FRACTION * self.dt_first {
+            return Err(self.breakdown(limiting, "dt", dt, "time step collapsed"));
+        }
+        Ok(dt)
     }
 
     /// Periodic minimum images are unique only while the support stays below half the box.
@@ -770,19 +785,41 @@ impl<const D: usize> Solver<D> {
     }
 }
 
-/// One particle's density solve: its state, pressure and sound speed and the
-/// Newton iterations used; or the smoothing length it tried that its
-/// neighbour row does not cover; or an iteration that did not settle.
+/// What one pass of density solves found: the Newton iterations of the
+/// solved particles, whether any outgrew its row, and the first whose
+/// iteration did not settle.
+#[derive(Clone, Copy, Default)]
+struct DensityStatus {
+    iterations: usize,
+    outgrown: bool,
+    unsettled: Option<usize>,
+}
+
+impl DensityStatus {
+    const OUTGROWN: Self = Self {
+        iterations: 0,
+        outgrown: true,
+        unsettled: None,
+    };
+
+    fn merge(self, other: Self) -> Self {
+        Self {
+            iterations: self.iterations + other.iterations,
+            outgrown: self.outgrown || other.outgrown,
+            unsettled: match (self.unsettled, other.unsettled) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            },
+        }
+    }
+}
+
+/// A particle's kernel at its h and p/(Ωρ²): worked out once per particle
+/// rather than once per pair.
 #[derive(Clone, Copy)]
-enum DensitySolution {
-    Solved {
-        state: smoothing::DensityState,
-        pressure: f64,
-        sound_speed: f64,
-        iterations: usize,
-    },
-    Outgrown(f64),
-    Unsettled,
+struct ForceTerms<const D: usize> {
+    kernel: KernelAt<D>,
+    pressure: f64,
 }
 
 /// (p, c) of one particle from its ρ and e; under a burn the pressure mixes

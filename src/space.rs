@@ -34,8 +34,14 @@ impl<const D: usize> Vector<D> {
         self.dot(self)
     }
 
+    #[inline]
     pub fn norm(&self) -> f64 {
-        self.norm_squared().sqrt()
+        // |x| exactly in 1D, without the square root on the pair loops' path
+        if D == 1 {
+            self.0[0].abs()
+        } else {
+            self.norm_squared().sqrt()
+        }
     }
 
     pub fn is_finite(&self) -> bool {

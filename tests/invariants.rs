@@ -71,17 +71,24 @@ fn walled_sod_conserves_energy() {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    for scene in [common::scene("sod.toml", 400), perturbed_box()] {
+    let scenes = [
+        common::scene("sod.toml", 400),
+        perturbed_box(),
+        common::scene("tnt.toml", 500),
+    ];
+    for scene in scenes {
         let csv = |threads| {
             let outcome = simulation::with_threads(Some(threads), || run(&scene));
             snapshot_csv(outcome.snapshots.last().unwrap()).unwrap()
         };
-        let (one, two) = (csv(1), csv(2));
-        assert!(
-            one == two,
-            "{}: final.csv differs between 1 and 2 threads",
-            scene.name
-        );
+        let one = csv(1);
+        for threads in [2, 3] {
+            assert!(
+                one == csv(threads),
+                "{}: final.csv differs between 1 and {threads} threads",
+                scene.name
+            );
+        }
     }
 }
 

@@ -2,8 +2,13 @@
 //! against brute-force O(N²) oracles that use nothing but `Domain::separation`.
 
 use blastsph::domain::{Boundary, Domain};
+use blastsph::effects::{AdaptiveSmoothing, Effects};
+use blastsph::eos::Eos;
+use blastsph::kernel::{Kernel, KernelKind};
 use blastsph::neighbor_list::NeighborList;
 use blastsph::neighbors::CellGrid;
+use blastsph::particles::Particles;
+use blastsph::solver::{Solver, SolverConfig, TimeStepControl};
 use blastsph::space::Vector;
 
 /// splitmix64: a tiny deterministic generator, so that every run sees the
@@ -633,4 +638,64 @@ fn neighbor_list_rows_against_brute_force() {
         1500,
         0.15,
     );
+}
+
+/// A uniform 1D line of gas at ρ = 1 whose smoothing lengths all start at
+/// `h_start`, set up by the solver (densities and h solved at t = 0).
+fn line_solver(h_start: f64) -> Solver<1> {
+    let n = 200;
+    let dx = 1.0 / n as f64;
+    let config = SolverConfig::<1> {
+        domain: Domain {
+            lower: Vector([0.0]),
+            upper: Vector([1.0]),
+            boundary: [Boundary::Open],
+        },
+        kernel: Kernel::new(KernelKind::Cubic),
+        eta: 1.2,
+        eos: Eos::IdealGas { gamma: 1.4 },
+        effects: Effects {
+            adaptive_h: Some(AdaptiveSmoothing { tolerance: 1e-8 }),
+            ..Effects::default()
+        },
+        time_step: TimeStepControl {
+            courant: 0.3,
+            force: 0.25,
+            energy: 0.3,
+        },
+    };
+    let particles = Particles::new(
+        (0..n).map(|i| Vector([(i as f64 + 0.5) * dx])).collect(),
+        vec![Vector::zero(); n],
+        vec![dx; n],
+        vec![1.0; n],
+        vec![h_start; n],
+    );
+    Solver::new(config, particles).expect("a line of gas sets up")
+}
+
+#[test]
+fn a_smoothing_length_that_outgrows_its_row_rebuilds_the_list_and_solves_again() {
+    let dx = 1.0 / 200.0;
+    // The list is built for the starting h; from half the solution the
+    // Newton iteration must reach beyond it.
+    let outgrowing = line_solver(0.6 * dx);
+    let settled = line_solver(1.2 * dx);
+    assert!(
+        outgrowing.neighbor_list_builds() >= 2,
+        "the list was built {} times",
+        outgrowing.neighbor_list_builds()
+    );
+    assert_eq!(settled.neighbor_list_builds(), 1);
+    let (a, b) = (outgrowing.particles(), settled.particles());
+    for i in 0..a.len() {
+        assert!(
+            (a.h[i] - b.h[i]).abs() <= 1e-6 * b.h[i] && (a.rho[i] - b.rho[i]).abs() <= 1e-6,
+            "particle {i}: h {} vs {}, rho {} vs {}",
+            a.h[i],
+            b.h[i],
+            a.rho[i],
+            b.rho[i]
+        );
+    }
 }
