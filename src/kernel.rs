@@ -53,11 +53,16 @@ impl<const D: usize> Kernel<D> {
     }
 
     /// f(q) and f'(q), zero outside the support.
-    #[inline]
     fn shape(&self, q: f64) -> (f64, f64) {
         if q >= SUPPORT {
             return (0.0, 0.0);
         }
+        self.shape_within(q)
+    }
+
+    /// f(q) and f'(q) for q < SUPPORT.
+    #[inline]
+    fn shape_within(&self, q: f64) -> (f64, f64) {
         match self.kind {
             KernelKind::Spiky => {
                 let s = SUPPORT - q;
@@ -182,7 +187,7 @@ impl<const D: usize> KernelAt<D> {
         if r >= self.support {
             return (0.0, 0.0);
         }
-        self.kernel.shape(r * self.inv_h)
+        self.kernel.shape_within(r * self.inv_h)
     }
 
     #[inline]

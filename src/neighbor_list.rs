@@ -12,6 +12,9 @@ use rayon::prelude::*;
 /// Particles per parallel task.
 const CHUNK: usize = 1024;
 
+/// Consecutive particles whose rows one task gathers into one buffer.
+const BLOCK: usize = 256;
+
 pub struct NeighborList<const D: usize> {
     /// Positions at the build, from which displacements are measured.
     anchor: Vec<Vector<D>>,
@@ -37,52 +40,63 @@ impl<const D: usize> NeighborList<D> {
             *typical.select_nth_unstable_by(n / 2, f64::total_cmp).1
         };
         let grid = CellGrid::build(positions, domain, cell_size);
-        let gathered: Vec<Vec<(u32, f64)>> = (0..n)
+        let blocks = n.div_ceil(BLOCK);
+        let block = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
+        let gathered: Vec<Rows<(u32, f64)>> = (0..blocks)
             .into_par_iter()
-            .with_min_len(256)
-            .map(|i| {
-                let mut found = Vec::new();
-                grid.for_each_within(positions, domain, &positions[i], reach[i], |j, r| {
-                    if j != i {
-                        found.push((j as u32, r));
-                    }
-                });
-                found
+            .map(|b| {
+                let mut rows = Rows::new();
+                for i in block(b) {
+                    grid.for_each_within(positions, domain, &positions[i], reach[i], |j, r| {
+                        if j != i {
+                            rows.entries.push((j as u32, r));
+                        }
+                    });
+                    rows.end_row();
+                }
+                rows
             })
             .collect();
+        let gathered_row = |i: usize| gathered[i / BLOCK].row(i % BLOCK);
         // Pairs that only j's reach covers (reach_i ≤ r < reach_j) are handed
         // over from j's row; only a reach beyond the narrowest can have any.
         let narrowest = reach.iter().cloned().fold(f64::INFINITY, f64::min);
         let mut handed_over: Vec<(u32, u32)> = (0..n)
             .into_par_iter()
-            .with_min_len(256)
+            .with_min_len(BLOCK)
             .filter(|&j| reach[j] > narrowest)
             .flat_map_iter(|j| {
-                let (gathered, reach) = (&gathered, &reach);
-                gathered[j]
+                let reach = &reach;
+                gathered_row(j)
                     .iter()
                     .filter(move |&&(i, r)| r >= reach[i as usize])
                     .map(move |&(i, _)| (i, j as u32))
             })
             .collect();
         handed_over.par_sort_unstable();
-        let rows: Vec<Vec<u32>> = gathered
+        let rows: Vec<Rows<u32>> = (0..blocks)
             .into_par_iter()
-            .enumerate()
-            .with_min_len(256)
-            .map(|(i, row)| {
-                let first = handed_over.partition_point(|&(a, _)| (a as usize) < i);
-                let handed = handed_over[first..]
-                    .iter()
-                    .take_while(|&&(a, _)| a as usize == i)
-                    .map(|&(_, j)| j);
-                row.into_iter().map(|(j, _)| j).chain(handed).collect()
+            .map(|b| {
+                let mut rows = Rows::new();
+                let mut next = handed_over.partition_point(|&(i, _)| (i as usize) < b * BLOCK);
+                for i in block(b) {
+                    rows.entries.extend(gathered_row(i).iter().map(|&(j, _)| j));
+                    while next < handed_over.len() && handed_over[next].0 as usize == i {
+                        rows.entries.push(handed_over[next].1);
+                        next += 1;
+                    }
+                    rows.end_row();
+                }
+                rows
             })
             .collect();
         let mut start = Vec::with_capacity(n + 1);
         start.push(0);
-        for row in &rows {
-            start.push(start.last().unwrap() + row.len());
+        let mut index = Vec::with_capacity(rows.iter().map(|r| r.entries.len()).sum());
+        for block in rows {
+            let base = index.len();
+            start.extend(block.ends[1..].iter().map(|&end| base + end as usize));
+            index.extend(block.entries);
         }
         Self {
             anchor: positions.to_vec(),
@@ -90,7 +104,7 @@ impl<const D: usize> NeighborList<D> {
             farthest: 0.0,
             reach,
             start,
-            index: rows.concat(),
+            index,
         }
     }
 
@@ -155,5 +169,30 @@ impl<const D: usize> NeighborList<D> {
                 let dx = domain.separation(&x, &positions[j]);
                 (j, dx, dx.norm())
             })
+    }
+}
+
+/// The rows of a block of consecutive particles, end to end: row k is
+/// `entries[ends[k]..ends[k + 1]]`.
+struct Rows<T> {
+    ends: Vec<u32>,
+    entries: Vec<T>,
+}
+
+impl<T> Rows<T> {
+    fn new() -> Self {
+        Self {
+            ends: vec![0],
+            entries: Vec::new(),
+        }
+    }
+
+    /// Closes the row being filled.
+    fn end_row(&mut self) {
+        self.ends.push(self.entries.len() as u32);
+    }
+
+    fn row(&self, k: usize) -> &[T] {
+        &self.entries[self.ends[k] as usize..self.ends[k + 1] as usize]
     }
 }

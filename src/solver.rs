@@ -630,35 +630,42 @@ impl<const D: usize> Solver<D> {
             .enumerate()
             .with_min_len(CHUNK)
             .map(|(i, (a_i, dedt_i, signal_i))| {
-                let pressure_i = terms[i].pressure;
+                let ForceTerms {
+                    kernel: kernel_i,
+                    pressure: pressure_i,
+                } = terms[i];
+                let (v_i, c_i, rho_i) = (v[i], c[i], rho[i]);
                 let mut a = Vector::zero();
                 let mut dedt = 0.0;
-                let mut signal = c[i];
+                let mut signal = c_i;
                 let mut viscous_pairs = 0;
                 for (j, dx, r) in interacting(list, x, h, &config.domain, i) {
                     if r == 0.0 {
                         continue;
                     }
                     let unit = dx * (1.0 / r);
-                    let f_i = terms[i].kernel.derivative(r);
+                    let f_i = kernel_i.derivative(r);
                     let f_j = terms[j].kernel.derivative(r);
-                    let pressure_j = terms[j].pressure;
-                    let w = (v[i] - v[j]).dot(&unit);
-                    a -= unit * (m[j] * (pressure_i * f_i + pressure_j * f_j));
-                    dedt += m[j] * pressure_i * f_i * w;
+                    let w = (v_i - v[j]).dot(&unit);
+                    // (p/Ωρ²)_i ∇W_i + (p/Ωρ²)_j ∇W_j + Π ∇W̄, and for de/dt
+                    // (p/Ωρ²)_i ∇W_i + ½ Π ∇W̄, both along the unit vector
+                    let mut push = pressure_i * f_i + terms[j].pressure * f_j;
+                    let mut heat = pressure_i * f_i;
                     match viscosity {
                         Some(visc) => {
-                            signal = signal.max(visc.signal_speed(w, c[i], c[j]));
+                            signal = signal.max(visc.signal_speed(w, c_i, c[j]));
                             if w < 0.0 {
-                                let pi = visc.pi(w, c[i], c[j], 0.5 * (rho[i] + rho[j]));
-                                let f_mean = 0.5 * (f_i + f_j);
-                                a -= unit * (m[j] * pi * f_mean);
-                                dedt += 0.5 * m[j] * pi * w * f_mean;
+                                let pi = visc.pi(w, c_i, c[j], 0.5 * (rho_i + rho[j]));
+                                let viscous = pi * 0.5 * (f_i + f_j);
+                                push += viscous;
+                                heat += 0.5 * viscous;
                                 viscous_pairs += 1;
                             }
                         }
-                        None => signal = signal.max(c[i] + c[j] - w.min(0.0)),
+                        None => signal = signal.max(c_i + c[j] - w.min(0.0)),
                     }
+                    a -= unit * (m[j] * push);
+                    dedt += m[j] * heat * w;
                 }
                 (*a_i, *dedt_i, *signal_i) = (a, dedt, signal);
                 viscous_pairs
