@@ -1,9 +1,9 @@
 //! One time step: neighbours → density/h → EOS → forces → effects →
 //! integrate (kick–drift–kick leapfrog), with the time-step control.
 //!
-//! Every per-particle quantity is gathered by its own particle, and the only
-//! parallel reductions are minima, so the numbers do not depend on the thread
-//! count.
+//! Every per-particle quantity is gathered by its own particle, and the
+//! parallel reductions are minima, maxima and integer counts, so the numbers
+//! do not depend on the thread count.
 
 use crate::domain::{Boundary, Domain};
 use crate::effects::{smoothing, EffectCounters, Effects};
@@ -529,7 +529,6 @@ impl<const D: usize> Solver<D> {
             for (k, &source) in mirror_sources.iter().enumerate() {
                 let s = source as usize;
                 let h = self.particles.h[s].max(self.outgrown[s]);
-                let list = self.neighbors.as_ref().expect("built above");
                 self.outgrown[n + k] = if SUPPORT * h > list.radius(n + k) {
                     outgrown = true;
                     h
