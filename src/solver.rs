@@ -679,46 +679,15 @@ impl<const D: usize> Solver<D> {
     fn audit(&self) -> Result<f64, Breakdown> {
         let control = self.config.time_step;
         let p = &self.particles;
-        let (fault, (dt, limiting)) = (0..p.len())
+        let (first_fault, (dt, limiting)) = (0..p.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(|i| {
-                let checks: [(&'static str, f64, bool, &'static str); 5] = [
-                    (
-                        "rho",
-                        p.rho[i],
-                        p.rho[i] > 0.0 && p.rho[i].is_finite(),
-                        "density not positive and finite",
-                    ),
-                    (
-                        "e",
-                        p.e[i],
-                        p.e[i] >= 0.0 && p.e[i].is_finite(),
-                        "negative or non-finite internal energy",
-                    ),
-                    (
-                        "p",
-                        p.p[i],
-                        p.p[i] >= 0.0 && p.p[i].is_finite(),
-                        "negative or non-finite pressure",
-                    ),
-                    (
-                        "x",
-                        p.x[i].norm(),
-                        p.x[i].is_finite(),
-                        "non-finite position",
-                    ),
-                    (
-                        "v",
-                        p.v[i].norm(),
-                        p.v[i].is_finite(),
-                        "non-finite velocity",
-                    ),
-                ];
-                let fault = checks
-                    .into_iter()
-                    .find(|check| !check.2)
-                    .map(|(quantity, value, _, reason)| (i, quantity, value, reason));
+                let fault = if self.fault(i).is_some() {
+                    i
+                } else {
+                    usize::MAX
+                };
                 let mut dt = control.courant * p.h[i] / p.signal[i];
                 let a = p.a[i].norm();
                 if a > 0.0 {
@@ -730,28 +699,45 @@ impl<const D: usize> Solver<D> {
                 (fault, (dt, i))
             })
             .reduce(
-                || (None, (f64::INFINITY, usize::MAX)),
+                || (usize::MAX, (f64::INFINITY, usize::MAX)),
+                // the lowest index wins both, so any thread count agrees
                 |(fault_a, dt_a), (fault_b, dt_b)| {
-                    // the lowest index wins both, so any thread count agrees
-                    let fault = match (fault_a, fault_b) {
-                        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
-                        (a, b) => a.or(b),
-                    };
                     let dt = match dt_a.0.total_cmp(&dt_b.0).then(dt_a.1.cmp(&dt_b.1)) {
                         std::cmp::Ordering::Greater => dt_b,
                         _ => dt_a,
                     };
-                    (fault, dt)
+                    (fault_a.min(fault_b), dt)
                 },
             );
-        if let Some((i, quantity, value, reason)) = fault {
-            return Err(self.breakdown(i, quantity, value, reason));
+        if let Some((quantity, value, reason)) = self.fault(first_fault) {
+            return Err(self.breakdown(first_fault, quantity, value, reason));
         }
         // A gas at rest and without pressure may take any step (dt = ∞).
         if dt.is_nan() || dt <= COLLAPSE_FRACTION * self.dt_first {
             return Err(self.breakdown(limiting, "dt", dt, "time step collapsed"));
         }
         Ok(dt)
+    }
+
+    /// The first quantity of particle i (if it exists) that is not
+    /// physical, with its value and what is wrong with it.
+    fn fault(&self, i: usize) -> Option<(&'static str, f64, &'static str)> {
+        let p = &self.particles;
+        if i >= p.len() {
+            None
+        } else if !(p.rho[i] > 0.0 && p.rho[i].is_finite()) {
+            Some(("rho", p.rho[i], "density not positive and finite"))
+        } else if !(p.e[i] >= 0.0 && p.e[i].is_finite()) {
+            Some(("e", p.e[i], "negative or non-finite internal energy"))
+        } else if !(p.p[i] >= 0.0 && p.p[i].is_finite()) {
+            Some(("p", p.p[i], "negative or non-finite pressure"))
+        } else if !p.x[i].is_finite() {
+            Some(("x", p.x[i].norm(), "non-finite position"))
+        } else if !p.v[i].is_finite() {
+            Some(("v", p.v[i].norm(), "non-finite velocity"))
+        } else {
+            None
+        }
     }
 
     /// Periodic minimum images are unique only while the support stays below half the box.

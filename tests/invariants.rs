@@ -5,8 +5,11 @@ mod common;
 use blastsph::domain::Boundary;
 use blastsph::effects::Conduction;
 use blastsph::output::snapshot_csv;
+use blastsph::particles::Particles;
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, RunOutcome};
+use blastsph::solver::Solver;
+use blastsph::space::Vector;
 
 fn run(scene: &Scene) -> RunOutcome {
     simulation::run(scene, |_, _| {}).unwrap()
@@ -123,4 +126,31 @@ fn an_effect_the_scene_omits_is_neither_allocated_nor_run() {
     assert_eq!(names, vec!["du_conduction"]);
     // conduction moved heat: some particle has a non-zero rate
     assert!(last.extra[0].1.iter().any(|&rate| rate != 0.0));
+}
+
+#[test]
+fn an_unphysical_particle_stops_the_run_with_a_diagnostic_naming_it() {
+    let dx = 1.0 / 200.0;
+    let stop = |spoil: &dyn Fn(&mut Particles<1>)| {
+        let (config, mut particles) = common::gas_line(1.2 * dx);
+        spoil(&mut particles);
+        match Solver::new(config, particles) {
+            Err(breakdown) => breakdown,
+            Ok(_) => panic!("the set-up should have stopped"),
+        }
+    };
+    // Negative energy: e is checked before the pressure it makes negative.
+    let breakdown = stop(&|p| p.e[120] = -1.0);
+    assert_eq!(
+        (breakdown.particle, breakdown.quantity, breakdown.value),
+        (120, "e", -1.0)
+    );
+    assert_eq!(breakdown.reason, "negative or non-finite internal energy");
+    // The lowest index wins when several particles are wrong.
+    let breakdown = stop(&|p| {
+        p.v[150] = Vector([f64::NAN]);
+        p.v[40] = Vector([f64::INFINITY]);
+    });
+    assert_eq!((breakdown.particle, breakdown.quantity), (40, "v"));
+    assert_eq!(breakdown.reason, "non-finite velocity");
 }

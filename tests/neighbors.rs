@@ -1,14 +1,12 @@
 //! The cell-list neighbour search and the neighbour list kept across steps,
 //! against brute-force O(N²) oracles that use nothing but `Domain::separation`.
 
+mod common;
+
 use blastsph::domain::{Boundary, Domain};
-use blastsph::effects::{AdaptiveSmoothing, Effects};
-use blastsph::eos::Eos;
-use blastsph::kernel::{Kernel, KernelKind};
 use blastsph::neighbor_list::NeighborList;
 use blastsph::neighbors::CellGrid;
-use blastsph::particles::Particles;
-use blastsph::solver::{Solver, SolverConfig, TimeStepControl};
+use blastsph::solver::Solver;
 use blastsph::space::Vector;
 
 /// splitmix64: a tiny deterministic generator, so that every run sees the
@@ -640,47 +638,17 @@ fn neighbor_list_rows_against_brute_force() {
     );
 }
 
-/// A uniform 1D line of gas at ρ = 1 whose smoothing lengths all start at
-/// `h_start`, set up by the solver (densities and h solved at t = 0).
-fn line_solver(h_start: f64) -> Solver<1> {
-    let n = 200;
-    let dx = 1.0 / n as f64;
-    let config = SolverConfig::<1> {
-        domain: Domain {
-            lower: Vector([0.0]),
-            upper: Vector([1.0]),
-            boundary: [Boundary::Open],
-        },
-        kernel: Kernel::new(KernelKind::Cubic),
-        eta: 1.2,
-        eos: Eos::IdealGas { gamma: 1.4 },
-        effects: Effects {
-            adaptive_h: Some(AdaptiveSmoothing { tolerance: 1e-8 }),
-            ..Effects::default()
-        },
-        time_step: TimeStepControl {
-            courant: 0.3,
-            force: 0.25,
-            energy: 0.3,
-        },
-    };
-    let particles = Particles::new(
-        (0..n).map(|i| Vector([(i as f64 + 0.5) * dx])).collect(),
-        vec![Vector::zero(); n],
-        vec![dx; n],
-        vec![1.0; n],
-        vec![h_start; n],
-    );
-    Solver::new(config, particles).expect("a line of gas sets up")
-}
-
 #[test]
 fn a_smoothing_length_that_outgrows_its_row_rebuilds_the_list_and_solves_again() {
     let dx = 1.0 / 200.0;
     // The list is built for the starting h; from half the solution the
     // Newton iteration must reach beyond it.
-    let outgrowing = line_solver(0.6 * dx);
-    let settled = line_solver(1.2 * dx);
+    let start = |h| {
+        let (config, particles) = common::gas_line(h);
+        Solver::new(config, particles).expect("a line of gas sets up")
+    };
+    let outgrowing = start(0.6 * dx);
+    let settled = start(1.2 * dx);
     assert!(
         outgrowing.neighbor_list_builds() >= 2,
         "the list was built {} times",

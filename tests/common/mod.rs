@@ -1,7 +1,14 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use blastsph::domain::{Boundary, Domain};
+use blastsph::effects::{AdaptiveSmoothing, Effects};
+use blastsph::eos::Eos;
+use blastsph::kernel::{Kernel, KernelKind};
+use blastsph::particles::Particles;
 use blastsph::scene::Scene;
+use blastsph::solver::{SolverConfig, TimeStepControl};
+use blastsph::space::Vector;
 use std::path::{Path, PathBuf};
 
 pub fn studies() -> PathBuf {
@@ -18,4 +25,39 @@ pub fn scene(name: &str, particles: usize) -> Scene {
 /// The text of a scene from studies/.
 pub fn scene_text(name: &str) -> String {
     std::fs::read_to_string(studies().join(name)).expect("the shipped scenes exist")
+}
+
+/// A uniform 1D line of 200 gas particles at ρ = 1, e = 1, at rest, whose
+/// smoothing lengths all start at `h_start`: the solver's set-up and its
+/// particles, to be changed before `Solver::new` solves the densities.
+pub fn gas_line(h_start: f64) -> (SolverConfig<1>, Particles<1>) {
+    let n = 200;
+    let dx = 1.0 / n as f64;
+    let config = SolverConfig::<1> {
+        domain: Domain {
+            lower: Vector([0.0]),
+            upper: Vector([1.0]),
+            boundary: [Boundary::Open],
+        },
+        kernel: Kernel::new(KernelKind::Cubic),
+        eta: 1.2,
+        eos: Eos::IdealGas { gamma: 1.4 },
+        effects: Effects {
+            adaptive_h: Some(AdaptiveSmoothing { tolerance: 1e-8 }),
+            ..Effects::default()
+        },
+        time_step: TimeStepControl {
+            courant: 0.3,
+            force: 0.25,
+            energy: 0.3,
+        },
+    };
+    let particles = Particles::new(
+        (0..n).map(|i| Vector([(i as f64 + 0.5) * dx])).collect(),
+        vec![Vector::zero(); n],
+        vec![dx; n],
+        vec![1.0; n],
+        vec![h_start; n],
+    );
+    (config, particles)
 }
