@@ -87,11 +87,18 @@ impl Snapshot {
     }
 }
 
+/// A fingerprint of the sources that compute a run (src/ except the report
+/// and the driver), made at build time.
+pub const CODE_HASH: &str = env!("BLASTSPH_CODE_HASH");
+
 /// What `summary.json` holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub scene: String,
     pub scene_hash: String,
+    /// `CODE_HASH` of the build that ran it.
+    #[serde(default)]
+    pub code_hash: String,
     pub dim: usize,
     pub particles: usize,
     pub time: f64,
@@ -174,6 +181,7 @@ fn run_in<const D: usize>(
     let summary = Summary {
         scene: scene.name.clone(),
         scene_hash: scene.hash(),
+        code_hash: CODE_HASH.to_string(),
         dim: D,
         particles: n,
         time: solver.time(),

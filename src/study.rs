@@ -398,7 +398,8 @@ fn run_or_reuse(
     let snapshot_path = |k: usize| folder.join(format!("snapshot-{k:02}.csv"));
     if let Ok(text) = std::fs::read_to_string(&summary_path) {
         if let Ok(summary) = serde_json::from_str::<Summary>(&text) {
-            if summary.scene_hash == scene.hash() {
+            // Reused only if this scene was run by the code that would run it now.
+            if summary.scene_hash == scene.hash() && summary.code_hash == simulation::CODE_HASH {
                 let snapshots = times
                     .iter()
                     .enumerate()

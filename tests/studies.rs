@@ -2,6 +2,7 @@
 
 mod common;
 
+use blastsph::simulation;
 use blastsph::study::{self, significant, Study, SweepOptions};
 use std::path::{Path, PathBuf};
 
@@ -134,6 +135,18 @@ fn sweep_writes_results_and_resumes() {
         third.cases[1].summary.l1, first.cases[1].summary.l1,
         "a rerun computes the same numbers"
     );
+
+    // A case that other code computed runs again: its fingerprint is not this build's.
+    let text = std::fs::read_to_string(summary(100)).unwrap();
+    let mut stale: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(stale["code_hash"], simulation::CODE_HASH);
+    stale["code_hash"] = "an older solver".into();
+    std::fs::write(summary(100), stale.to_string()).unwrap();
+    let before = modified(100);
+    let fifth = sweep(&study, &out);
+    assert_ne!(modified(100), before, "the stale case was not run again");
+    assert_eq!(fifth.cases[0].summary.code_hash, simulation::CODE_HASH);
+    assert_eq!(fifth.cases[0].summary.l1, first.cases[0].summary.l1);
 
     // A changed scene does not reuse old results.
     let mut changed = study.clone();
