@@ -60,7 +60,8 @@ impl<const D: usize> Kernel<D> {
         self.shape_within(q)
     }
 
-    /// f(q) and f'(q) for q < SUPPORT.
+    /// f(q) and f'(q) for q ≤ SUPPORT (every shape is exactly 0 at q = 2,
+    /// where r/h may round to when r is just inside the support).
     #[inline]
     fn shape_within(&self, q: f64) -> (f64, f64) {
         match self.kind {

@@ -127,8 +127,9 @@ impl<const D: usize> NeighborList<D> {
         if positions.len() != self.len() {
             return false;
         }
-        // needed(i) ≤ radius(i) for all i ⟺ farthest ≤ min_i (reach_i − moved_i − needed(i)),
-        // so one pass finds both sides.
+        // needed(i) ≤ radius(i) for all i ⟺ farthest ≤ min_i (reach_i − moved_i − needed(i))
+        // (up to rounding, which the density pass's own test of radius(i)
+        // covers), so one pass finds both sides.
         let (farthest, slack) = (&mut self.moved, positions, &self.anchor, &self.reach)
             .into_par_iter()
             .enumerate()

@@ -138,9 +138,10 @@ pub fn run(scene: &Scene, progress: impl FnMut(f64, u64)) -> Result<RunOutcome, 
     }
 }
 
-/// Runs `f` on a pool of `threads` threads (one per core when `None`).
-/// The caller's thread works in the pool: a step's loops are short, and a
-/// caller outside the pool would sleep and be woken at each one of them.
+/// Runs `f` on a worker of a pool of `threads` threads (when `None`,
+/// RAYON_NUM_THREADS or one per core). The caller waits once for `f`: a
+/// step's loops are short, and a caller outside the pool would sleep and be
+/// woken at every one of them.
 pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))

@@ -1,5 +1,6 @@
-//! One time step: neighbours → density/h → EOS → forces → effects →
-//! integrate (kick–drift–kick leapfrog), with the time-step control.
+//! One time step: neighbours → density/h with the EOS and the burn → forces
+//! → effects → integrate (kick–drift–kick leapfrog), with the time-step
+//! control.
 //!
 //! Every per-particle quantity is gathered by its own particle, and the
 //! parallel reductions are minima, maxima and integer counts, so the numbers
@@ -468,10 +469,13 @@ impl<const D: usize> Solver<D> {
                 .with_min_len(CHUNK)
                 .map(
                     |(i, (h, rho, omega, p, c, mut fraction, terms, outgrown))| {
-                        // The reaction advances with the density of the last evaluation.
-                        if let (Some(burn), Some(f), Some(lit)) =
-                            (config.effects.burn, fraction.as_mut(), light_time)
-                        {
+                        // The reaction advances with the density of the last
+                        // evaluation, which a retry has partly overwritten.
+                        if let (Some(burn), Some(f), Some(lit)) = (
+                            config.effects.burn.filter(|_| rebuilds == 0),
+                            fraction.as_mut(),
+                            light_time,
+                        ) {
                             **f = f.max(burn.fraction(t, lit[i], *h, *rho));
                         }
                         let mut tried: f64 = 0.0;
@@ -524,19 +528,20 @@ impl<const D: usize> Solver<D> {
                     },
                 )
                 .reduce(DensityStatus::default, DensityStatus::merge);
+            self.counters.adaptive_h.evaluations += status.iterations as u64;
             // A mirror needs its source's h covered.
-            let mut outgrown = status.outgrown;
+            let mut any_outgrown = status.any_outgrown;
             for (k, &source) in mirror_sources.iter().enumerate() {
                 let s = source as usize;
                 let h = self.particles.h[s].max(self.outgrown[s]);
                 self.outgrown[n + k] = if SUPPORT * h > list.radius(n + k) {
-                    outgrown = true;
+                    any_outgrown = true;
                     h
                 } else {
                     0.0
                 };
             }
-            if !outgrown {
+            if !any_outgrown {
                 if let Some(i) = status.unsettled {
                     return Err(self.breakdown(
                         i,
@@ -545,7 +550,6 @@ impl<const D: usize> Solver<D> {
                         "smoothing length iteration did not converge",
                     ));
                 }
-                self.counters.adaptive_h.evaluations += status.iterations as u64;
                 if config.effects.burn.is_some() {
                     self.counters.burn.evaluations += n as u64;
                 }
@@ -565,12 +569,18 @@ impl<const D: usize> Solver<D> {
                     "smoothing length keeps outgrowing its neighbour list",
                 ));
             }
-            // Outgrown particles need their tried h covered, the rest their own.
+            // Outgrown particles need their tried h covered, the rest their
+            // own (a mirror its source's, which this pass may have changed).
+            let h = &self.particles.h;
+            let own = |i: usize| match i.checked_sub(n) {
+                Some(k) => h[mirror_sources[k] as usize],
+                None => h[i],
+            };
             let h_covered = self
                 .outgrown
                 .iter()
-                .zip(&self.particles.h)
-                .map(|(&tried, &h)| tried.max(h))
+                .enumerate()
+                .map(|(i, &tried)| tried.max(own(i)))
                 .collect();
             let started = Instant::now();
             self.rebuild_neighbors(h_covered);
@@ -699,7 +709,8 @@ impl<const D: usize> Solver<D> {
                 (fault, (dt, i))
             })
             .reduce(
-                || (usize::MAX, (f64::INFINITY, usize::MAX)),
+                // NaN sorts after every number, so a NaN step stays visible
+                || (usize::MAX, (f64::NAN, usize::MAX)),
                 // the lowest index wins both, so any thread count agrees
                 |(fault_a, dt_a), (fault_b, dt_b)| {
                     let dt = match dt_a.0.total_cmp(&dt_b.0).then(dt_a.1.cmp(&dt_b.1)) {
@@ -783,21 +794,21 @@ impl<const D: usize> Solver<D> {
 #[derive(Clone, Copy, Default)]
 struct DensityStatus {
     iterations: usize,
-    outgrown: bool,
+    any_outgrown: bool,
     unsettled: Option<usize>,
 }
 
 impl DensityStatus {
     const OUTGROWN: Self = Self {
         iterations: 0,
-        outgrown: true,
+        any_outgrown: true,
         unsettled: None,
     };
 
     fn merge(self, other: Self) -> Self {
         Self {
             iterations: self.iterations + other.iterations,
-            outgrown: self.outgrown || other.outgrown,
+            any_outgrown: self.any_outgrown || other.any_outgrown,
             unsettled: match (self.unsettled, other.unsettled) {
                 (Some(a), Some(b)) => Some(a.min(b)),
                 (a, b) => a.or(b),

@@ -188,7 +188,7 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
     let _ = writeln!(page, "| phase | seconds | share |\n|---|---:|---:|");
     for (name, seconds) in [
         ("neighbour search", phases.neighbors),
-        ("density / h", phases.density),
+        ("density / h, EOS, burn", phases.density),
         ("forces", phases.forces),
         ("effects", phases.effects),
         ("integration", phases.integration),
