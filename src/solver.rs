@@ -121,7 +121,7 @@ pub struct Solver<const D: usize> {
     /// Kept across steps while it covers every support.
     neighbors: Option<NeighborList<D>>,
     neighbor_list_builds: u64,
-    /// Per particle (mirrors included), from the density pass for the forces.
+    /// Per particle (mirrors included), from the density pass for the pair passes.
     force_terms: Vec<ForceTerms<D>>,
     /// Per particle, the h a density solve tried beyond its row (0 if none).
     outgrown: Vec<f64>,
@@ -329,7 +329,6 @@ impl<const D: usize> Solver<D> {
     fn compute_rates(&mut self, t: f64) -> Result<(), Breakdown> {
         let n = self.particles.len();
         let config = self.config;
-        let kernel = config.kernel;
 
         let started = Instant::now();
         let mirror_sources = self.prepare_boundaries()?;
@@ -362,6 +361,7 @@ impl<const D: usize> Solver<D> {
         if let Some(conduction) = config.effects.conduction {
             let list = self.neighbors.as_ref().expect("built above");
             let p = &self.particles;
+            let terms = &self.force_terms;
             let rates: Vec<(f64, u64)> = (0..n)
                 .into_par_iter()
                 .with_min_len(CHUNK)
@@ -370,7 +370,7 @@ impl<const D: usize> Solver<D> {
                     let mut pairs = 0;
                     for (j, _, r) in interacting(list, &p.x, &p.h, &config.domain, i) {
                         let f_mean =
-                            0.5 * (kernel.derivative(r, p.h[i]) + kernel.derivative(r, p.h[j]));
+                            0.5 * (terms[i].kernel.derivative(r) + terms[j].kernel.derivative(r));
                         let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
                         rate += p.m[j]
                             * conduction
