@@ -26,6 +26,11 @@ impl<const D: usize> Domain<D> {
         self.upper[axis] - self.lower[axis]
     }
 
+    /// The box's centre, about which angular momentum is measured.
+    pub fn centre(&self) -> Vector<D> {
+        (self.lower + self.upper) * 0.5
+    }
+
     pub fn volume(&self) -> f64 {
         (0..D).map(|k| self.length(k)).product()
     }

@@ -1,7 +1,7 @@
 //! Structure-of-arrays particle store: the state every run has. Fields that
 //! only one effect needs are that effect's own (`effects/`).
 
-use crate::space::Vector;
+use crate::space::{accumulate, Vector};
 
 /// Particles per parallel task: small enough to balance two cores, large
 /// enough that the per-step loops of a 1D run are not all scheduling.
@@ -117,6 +117,19 @@ impl<const D: usize> Particles<D> {
         (0..n)
             .map(|i| self.m[i] * (0.5 * self.v[i].norm_squared() + self.e[i]))
             .sum()
+    }
+
+    /// Total angular momentum Σ m (x − centre) × v of the first `n`
+    /// particles, summed in index order (zero in 1D).
+    pub fn total_angular_momentum(&self, n: usize, centre: Vector<D>) -> [f64; 3] {
+        (0..n).fold([0.0; 3], |mut total, i| {
+            accumulate(
+                &mut total,
+                (self.x[i] - centre).cross(&self.v[i]),
+                self.m[i],
+            );
+            total
+        })
     }
 
     /// Total momentum of the first `n` particles, summed in index order.

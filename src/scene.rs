@@ -202,6 +202,14 @@ pub enum ExactSpec {
     /// particle is a constant-volume reactor at the region's (ρ, e), whose
     /// composition is the `reference`'s.
     Reactor { reference: ReactorReference },
+    /// No closed form: the same 1D scene run at `particles` (many more than
+    /// the sweep's), made once and kept (`exact::refined`), measured inside
+    /// [analysis_lower, analysis_upper] — a self-convergence study.
+    Refined {
+        particles: usize,
+        analysis_lower: f64,
+        analysis_upper: f64,
+    },
 }
 
 /// What a reactor's composition is measured against.
@@ -222,6 +230,7 @@ impl ExactSpec {
         match self {
             ExactSpec::Riemann { .. } => "exact Riemann solution",
             ExactSpec::Sedov { .. } => "Sedov–Taylor similarity solution",
+            ExactSpec::Refined { .. } => "refined run",
             ExactSpec::Detonation { .. } => "CJ front and Taylor wave",
             ExactSpec::Znd { .. } => "steady ZND profile at the measured front",
             ExactSpec::Reactor {
@@ -730,6 +739,34 @@ impl ExactSpec {
                     return fail(
                         "exact.reference",
                         "closed_form needs a chain of first-order reactions without activation (species k → k + 1, distinct rates): use \"integrator\"",
+                    );
+                }
+            }
+            ExactSpec::Refined {
+                particles,
+                analysis_lower,
+                analysis_upper,
+            } => {
+                if scene.dim != 1 {
+                    return fail("exact.kind", "refined needs a 1D scene");
+                }
+                if *particles < 2 * scene.particles.count {
+                    return Err((
+                        "exact.particles".into(),
+                        format!(
+                            "the refined run needs more particles than the scene's {} (got {particles})",
+                            scene.particles.count
+                        ),
+                    ));
+                }
+                let (lo, hi) = (scene.domain.lower[0], scene.domain.upper[0]);
+                if !(lo <= *analysis_lower
+                    && analysis_lower < analysis_upper
+                    && *analysis_upper <= hi)
+                {
+                    return fail(
+                        "exact.analysis_upper",
+                        "the analysis interval must be non-empty and inside the domain",
                     );
                 }
             }

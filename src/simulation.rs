@@ -3,7 +3,7 @@
 
 use crate::domain::Domain;
 use crate::effects::{Context, Effect};
-use crate::exact::{self, ExactError};
+use crate::exact::{self, ExactError, Reference};
 use crate::init::{self, InitError};
 use crate::kernel::Kernel;
 use crate::metrics::{self, L1Errors};
@@ -23,6 +23,15 @@ pub enum RunError {
     Exact { scene: String, reason: ExactError },
     #[error("scene `{scene}`: {error}")]
     Init { scene: String, error: InitError },
+    /// The run broke down after it started: `outcome` is what it passed
+    /// through up to the stop (`summary.stopped` says why) and the
+    /// snapshots it took before.
+    #[error("scene `{scene}`: {breakdown}")]
+    Stopped {
+        scene: String,
+        breakdown: Breakdown,
+        outcome: Box<RunOutcome>,
+    },
 }
 
 /// The solver's particles, effect fields and (where the materials define
@@ -75,8 +84,28 @@ pub struct Summary {
     pub solve_seconds: f64,
     /// |E(t_end) − E(0)| / E(0), kinetic plus internal.
     pub energy_error: f64,
-    /// |P(t_end) − P(0)| / Σ m|v| at the end (P per component, largest).
+    /// |P(t_end) − P(0) − J_wall| / Σ m|v| at the end (per component,
+    /// largest): momentum not accounted for by the walls' impulse.
     pub momentum_error: f64,
+    /// P(t_end) − P(0), per component.
+    #[serde(default)]
+    pub momentum_change: Vec<f64>,
+    /// J_wall = ∫ F_wall dt, what the wall mirrors pushed (zero without walls).
+    #[serde(default)]
+    pub wall_impulse: Vec<f64>,
+    /// |L(t_end) − L(0) − ∫ τ_wall dt| / Σ m |(x − c) × v| at the end, about
+    /// the domain's centre c; none in 1D.
+    #[serde(default)]
+    pub angular_momentum_error: Option<f64>,
+    /// The lowest density and specific energy any particle had at any step.
+    #[serde(default)]
+    pub min_rho: f64,
+    #[serde(default)]
+    pub min_e: f64,
+    /// Why the run stopped before its end time (the solver's diagnostic:
+    /// step, time, particle, quantity), if it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
     /// Mean particle spacing (V/N)^(1/D) of the initial state.
     pub spacing: f64,
     pub mean_h: f64,
@@ -96,6 +125,7 @@ pub struct Summary {
     pub warnings: Vec<String>,
 }
 
+#[derive(Debug)]
 pub struct RunOutcome {
     pub summary: Summary,
     /// One per output time, the last at the end time.
@@ -156,10 +186,6 @@ fn run_in<const D: usize>(
     scene: &Scene,
     mut progress: impl FnMut(f64, u64),
 ) -> Result<RunOutcome, RunError> {
-    let breakdown = |breakdown| RunError::Breakdown {
-        scene: scene.name.clone(),
-        breakdown,
-    };
     let reference = exact::for_scene(scene).map_err(|reason| RunError::Exact {
         scene: scene.name.clone(),
         reason,
@@ -168,53 +194,129 @@ fn run_in<const D: usize>(
     let (mut solver, spacing, warnings) = solver_for::<D>(scene)?;
     let setup_seconds = started.elapsed().as_secs_f64();
     let stepping = Instant::now();
-    let n = solver.particles().len();
-    let energy_start = solver.particles().total_energy(n);
-    let momentum_start = solver.particles().total_momentum(n);
+    let start = Invariants::of(&solver);
     let mut snapshots = Vec::new();
     for t in scene.snapshot_times() {
-        solver
-            .advance_to(t, |s| progress(s.time(), s.steps()))
-            .map_err(breakdown)?;
+        if let Err(breakdown) = solver.advance_to(t, |s| progress(s.time(), s.steps())) {
+            // what the run passed through up to the stop, for the report
+            let mut summary = Summary::of(scene, &solver, &start, spacing, warnings, None, &[]);
+            summary.setup_seconds = setup_seconds;
+            summary.solve_seconds = stepping.elapsed().as_secs_f64();
+            summary.wall_seconds = setup_seconds + summary.solve_seconds;
+            summary.stopped = Some(breakdown.to_string());
+            return Err(RunError::Stopped {
+                scene: scene.name.clone(),
+                breakdown,
+                outcome: Box::new(RunOutcome { summary, snapshots }),
+            });
+        }
         snapshots.push(snapshot_of(t, &solver));
     }
     let solve_seconds = stepping.elapsed().as_secs_f64();
-    let p = solver.particles();
-    let momentum_scale: f64 = (0..n).map(|i| p.m[i] * p.v[i].norm()).sum();
-    let momentum_change = p.total_momentum(n) - momentum_start;
-    let last = snapshots.last().expect("the end time is always a snapshot");
-    let summary = Summary {
-        scene: scene.name.clone(),
-        scene_hash: scene.hash(),
-        code_hash: CODE_HASH.to_string(),
-        dim: D,
-        particles: n,
-        time: solver.time(),
-        steps: solver.steps(),
-        wall_seconds: setup_seconds + solve_seconds,
-        setup_seconds,
-        solve_seconds,
-        energy_error: (p.total_energy(n) - energy_start).abs() / energy_start.abs(),
-        momentum_error: momentum_change
-            .0
-            .iter()
-            .fold(0.0, |acc: f64, c| acc.max(c.abs()))
-            / momentum_scale,
+    let mut summary = Summary::of(
+        scene,
+        &solver,
+        &start,
         spacing,
-        mean_h: p.h.iter().sum::<f64>() / n as f64,
-        l1: reference.as_deref().map(|r| metrics::l1_errors(last, r)),
-        figures: reference
-            .as_deref()
-            .map(|r| r.figures(&snapshots))
-            .unwrap_or_default()
-            .into_iter()
-            .collect(),
-        effects: solver.counters(),
-        phase_seconds: solver.timings(),
-        neighbor_list_builds: solver.neighbor_list_builds(),
         warnings,
-    };
+        reference.as_deref(),
+        &snapshots,
+    );
+    summary.setup_seconds = setup_seconds;
+    summary.solve_seconds = solve_seconds;
+    summary.wall_seconds = setup_seconds + solve_seconds;
     Ok(RunOutcome { summary, snapshots })
+}
+
+/// The conserved totals at the start of a run.
+struct Invariants<const D: usize> {
+    energy: f64,
+    momentum: Vector<D>,
+    /// About the domain's centre.
+    angular_momentum: [f64; 3],
+}
+
+impl<const D: usize> Invariants<D> {
+    fn of(solver: &Solver<D>) -> Self {
+        let (p, n) = (solver.particles(), solver.particles().len());
+        Self {
+            energy: p.total_energy(n),
+            momentum: p.total_momentum(n),
+            angular_momentum: p.total_angular_momentum(n, solver.config().domain.centre()),
+        }
+    }
+}
+
+impl Summary {
+    /// The summary of `solver`'s run so far (timings left at zero), the
+    /// norms and figures from `reference` at the last of `snapshots`.
+    fn of<const D: usize>(
+        scene: &Scene,
+        solver: &Solver<D>,
+        start: &Invariants<D>,
+        spacing: f64,
+        warnings: Vec<String>,
+        reference: Option<&dyn Reference>,
+        snapshots: &[Snapshot],
+    ) -> Self {
+        let (p, n) = (solver.particles(), solver.particles().len());
+        let centre = solver.config().domain.centre();
+        let ledger = solver.ledger();
+        let momentum_scale: f64 = (0..n).map(|i| p.m[i] * p.v[i].norm()).sum();
+        let momentum_change = p.total_momentum(n) - start.momentum;
+        let angular_momentum_error = (D > 1).then(|| {
+            let end = p.total_angular_momentum(n, centre);
+            let unexplained: f64 = (0..3)
+                .map(|k| {
+                    (end[k] - start.angular_momentum[k] - ledger.wall_angular_impulse[k]).powi(2)
+                })
+                .sum();
+            let scale: f64 = (0..n)
+                .map(|i| {
+                    let l = (p.x[i] - centre).cross(&p.v[i]);
+                    p.m[i] * l.iter().map(|c| c * c).sum::<f64>().sqrt()
+                })
+                .sum();
+            unexplained.sqrt() / scale
+        });
+        let measured = reference.zip(snapshots.last());
+        Summary {
+            scene: scene.name.clone(),
+            scene_hash: scene.hash(),
+            code_hash: CODE_HASH.to_string(),
+            dim: D,
+            particles: n,
+            time: solver.time(),
+            steps: solver.steps(),
+            wall_seconds: 0.0,
+            setup_seconds: 0.0,
+            solve_seconds: 0.0,
+            energy_error: (p.total_energy(n) - start.energy).abs() / start.energy.abs(),
+            momentum_error: (momentum_change - ledger.wall_impulse)
+                .0
+                .iter()
+                .fold(0.0, |acc: f64, c| acc.max(c.abs()))
+                / momentum_scale,
+            momentum_change: momentum_change.0.to_vec(),
+            wall_impulse: ledger.wall_impulse.0.to_vec(),
+            angular_momentum_error,
+            min_rho: ledger.min_rho,
+            min_e: ledger.min_e,
+            stopped: None,
+            spacing,
+            mean_h: p.h.iter().sum::<f64>() / n as f64,
+            l1: measured.map(|(r, last)| metrics::l1_errors(last, r)),
+            figures: reference
+                .map(|r| r.figures(snapshots))
+                .unwrap_or_default()
+                .into_iter()
+                .collect(),
+            effects: solver.counters(),
+            phase_seconds: solver.timings(),
+            neighbor_list_builds: solver.neighbor_list_builds(),
+            warnings,
+        }
+    }
 }
 
 /// The solver at t = 0 for `scene`, the mean initial particle spacing, and

@@ -47,6 +47,26 @@ impl<const D: usize> Vector<D> {
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|c| c.is_finite())
     }
+
+    /// The cross product of the vectors padded to 3D: (0, 0, z) in 2D,
+    /// zero in 1D, where there is no rotation.
+    pub fn cross(&self, other: &Self) -> [f64; 3] {
+        let pad =
+            |v: &Self| std::array::from_fn::<f64, 3, _>(|k| v.0.get(k).copied().unwrap_or(0.0));
+        let (a, b) = (pad(self), pad(other));
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    }
+}
+
+/// total += scale × add, for the 3-vectors of angular momentum and torque.
+pub fn accumulate(total: &mut [f64; 3], add: [f64; 3], scale: f64) {
+    for (t, a) in total.iter_mut().zip(add) {
+        *t += scale * a;
+    }
 }
 
 impl<const D: usize> Add for Vector<D> {

@@ -6,11 +6,12 @@
 //! time. Finished cases are kept on disk and reused, so an interrupted
 //! sweep resumes where it stopped.
 
+use crate::case_store;
 use crate::exact::reference::Level;
 use crate::exact::{self, ExactError, Reference};
 use crate::io::{self, WriteError};
 use crate::metrics::{fit_power_law, FitError, L1Errors, PowerLawFit};
-use crate::output::{self, SnapshotError};
+use crate::output::SnapshotError;
 use crate::scene::{Scene, SceneError};
 use crate::simulation::{self, RunError, Summary, ThreadsError};
 use crate::snapshot::Snapshot;
@@ -141,6 +142,10 @@ pub struct StudySpec {
     /// The accuracy whose cost is read off the work-precision fit, per quantity name.
     #[serde(default)]
     pub cost_target: BTreeMap<String, f64>,
+    /// Whether the study belongs to the hard-case suite (`studies/hard/`):
+    /// the report lists how each of its cases held up in "Hard cases".
+    #[serde(default)]
+    pub hard_case: bool,
     /// Figures of merit of the reference (such as `d_error`) that the
     /// golden table and the report's table record per case, beside the L1 errors.
     #[serde(default)]
@@ -749,40 +754,27 @@ fn refinement(point: Point) -> f64 {
     }
 }
 
-/// A finished case is reused when its summary exists and matches the scene's hash;
-/// the summary is written last, so a case interrupted before it runs again.
+/// A finished case is reused when it is kept in `folder` for this scene
+/// and code (`case_store`); otherwise it runs and is kept there.
 fn run_or_reuse(
     scene: &Scene,
     folder: &Path,
     options: &SweepOptions,
     label: &str,
 ) -> Result<(Summary, Vec<Snapshot>), StudyError> {
-    let summary_path = folder.join("summary.json");
-    let times = scene.snapshot_times();
-    let snapshot_path = |k: usize| folder.join(format!("snapshot-{k:02}.csv"));
-    if let Ok(text) = std::fs::read_to_string(&summary_path) {
-        if let Ok(summary) = serde_json::from_str::<Summary>(&text) {
-            // Reused only if this scene was run by the code that would run it now.
-            if summary.scene_hash == scene.hash() && summary.code_hash == simulation::CODE_HASH {
-                let snapshots = times
-                    .iter()
-                    .enumerate()
-                    .map(|(k, &t)| output::read_snapshot_csv(&snapshot_path(k), t))
-                    .collect::<Result<Vec<_>, _>>();
-                if let Ok(snapshots) = snapshots {
-                    return Ok((summary, snapshots));
-                }
-            }
-        }
+    if let Some(kept) = case_store::read(folder, scene) {
+        return Ok((kept.summary, kept.snapshots));
     }
     let end = scene.end_time;
-    let outcome = simulation::with_threads(options.threads, || {
+    let outcome = match simulation::with_threads(options.threads, || {
         simulation::run(scene, |t, steps| (options.progress)(label, t, end, steps))
-    })??;
-    for (k, snapshot) in outcome.snapshots.iter().enumerate() {
-        output::write_snapshot_csv(&snapshot_path(k), snapshot)?;
-    }
-    io::write_json(&summary_path, &outcome.summary)?;
+    })? {
+        Ok(outcome) => outcome,
+        // kept and reported as a case that stopped, never hidden
+        Err(RunError::Stopped { outcome, .. }) => *outcome,
+        Err(error) => return Err(error.into()),
+    };
+    case_store::write(folder, &outcome)?;
     Ok((outcome.summary, outcome.snapshots))
 }
 
@@ -854,7 +846,11 @@ fn fits(study: &Study, cases: &[CaseResult]) -> Result<Fits, StudyError> {
     let mut costs = Vec::new();
     let mut substeps = Vec::new();
     for Variant { name: variant, .. } in &study.variants {
-        let rows: Vec<&CaseResult> = cases.iter().filter(|c| &c.variant == variant).collect();
+        // a case that stopped has no errors to fit (the gate fails it)
+        let rows: Vec<&CaseResult> = cases
+            .iter()
+            .filter(|c| &c.variant == variant && c.summary.stopped.is_none())
+            .collect();
         if rows.len() < 2 {
             continue;
         }
@@ -1083,6 +1079,9 @@ impl StudyOutcome {
             for case in &rows {
                 let s = &case.summary;
                 let at = case.point().label();
+                if let Some(reason) = &s.stopped {
+                    failures.push(format!("{variant} {at}: stopped: {reason}"));
+                }
                 if !(s.energy_error <= gate.max_energy_error) {
                     failures.push(format!(
                         "{variant} {at}: energy error {:e} exceeds {:e}",

@@ -6,8 +6,11 @@ mod common;
 
 use blastsph::study::{self, Study, SweepOptions};
 
+/// `name`: the study file under studies/ without `.study.toml` (e.g.
+/// `hard/toro1`); its golden table is golden/<file name>.snap.
 fn gate(name: &str) {
     let study = Study::load(&common::studies().join(format!("{name}.study.toml"))).unwrap();
+    let golden = name.rsplit('/').next().unwrap();
     let out = tempfile::tempdir().unwrap();
     let options = SweepOptions {
         quick: true,
@@ -23,7 +26,7 @@ fn gate(name: &str) {
         failures.join("\n")
     );
     insta::with_settings!({ snapshot_path => "../golden", prepend_module_to_snapshot => false }, {
-        insta::assert_snapshot!(name, outcome.golden_table());
+        insta::assert_snapshot!(golden, outcome.golden_table());
     });
 }
 
@@ -55,4 +58,24 @@ fn znd() {
 #[test]
 fn reactor() {
     gate("reactor");
+}
+
+#[test]
+fn hard_toro1() {
+    gate("hard/toro1");
+}
+
+#[test]
+fn hard_toro2() {
+    gate("hard/toro2");
+}
+
+#[test]
+fn hard_toro3() {
+    gate("hard/toro3");
+}
+
+#[test]
+fn hard_woodward_colella() {
+    gate("hard/woodward_colella");
 }

@@ -62,14 +62,30 @@ fn perturbed_periodic_box_conserves_momentum_and_energy() {
     assert_conserves(&scene);
 }
 
+/// The walls hold the gas at rest against p_L − p_R = 0.9 until a wave
+/// reaches them (none does by t = 0.2): the momentum gained is their
+/// impulse, 0.9 × 0.2 up to the few particles whose pressure the smoothing
+/// spreads, and the momentum error net of it is round-off.
 #[test]
-fn walled_sod_conserves_energy() {
+fn walled_sod_conserves_energy_and_momentum_net_of_the_walls() {
     let summary = run(&common::scene("sod.toml", 400)).summary;
     assert!(
         summary.energy_error <= 1e-3,
         "energy error {:e}",
         summary.energy_error
     );
+    let impulse = summary.wall_impulse[0];
+    assert!(
+        (impulse - 0.18).abs() < 0.01 * 0.18,
+        "wall impulse {impulse}"
+    );
+    assert!(
+        summary.momentum_error <= 1e-12,
+        "momentum change {:?} against the walls' impulse {:?}",
+        summary.momentum_change,
+        summary.wall_impulse
+    );
+    assert!(summary.min_rho > 0.12 && summary.min_rho < 0.125);
 }
 
 /// Everything a run reports except its wall-clock timings: the summary, and

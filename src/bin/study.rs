@@ -13,7 +13,7 @@ use blastsph::materials::Jwl;
 use blastsph::output;
 use blastsph::report::markdown;
 use blastsph::scene::Scene;
-use blastsph::simulation;
+use blastsph::simulation::{self, RunError};
 use blastsph::study::{self, Study, StudyOutcome, SweepOptions};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -291,15 +291,20 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The main job: every study in studies/ (quick where the full one is long,
-/// unless `full`), then reports/REPORT.md.
+/// The main job: every study in studies/ and the hard-case suite in
+/// studies/hard/ (quick where the full one is long, unless `full`), then
+/// reports/REPORT.md.
 fn main_job(full: bool) -> Result<()> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir("studies")
-        .context("studies/: cannot list the study files")?
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|path| path.to_string_lossy().ends_with(".study.toml"))
-        .collect();
-    files.sort();
+    let mut files = Vec::new();
+    for folder in ["studies", "studies/hard"] {
+        let mut found: Vec<PathBuf> = std::fs::read_dir(folder)
+            .with_context(|| format!("{folder}/: cannot list the study files"))?
+            .filter_map(|entry| entry.ok().map(|e| e.path()))
+            .filter(|path| path.to_string_lossy().ends_with(".study.toml"))
+            .collect();
+        found.sort();
+        files.extend(found);
+    }
     let studies = files
         .iter()
         .map(|path| Study::load(path))
@@ -399,7 +404,12 @@ fn run_scene(
 ) -> Result<()> {
     let scene = load_scene(path, particles)?;
     let out = out.unwrap_or_else(|| Path::new("reports/runs").join(&scene.name));
-    let outcome = simulation::with_threads(threads, || simulation::run(&scene, |_, _| {}))??;
+    let result = simulation::with_threads(threads, || simulation::run(&scene, |_, _| {}))?;
+    // a run that stopped keeps what it passed through beside the diagnostic
+    if let Err(RunError::Stopped { outcome, .. }) = &result {
+        io::write_json(&out.join("summary.json"), &outcome.summary)?;
+    }
+    let outcome = result?;
     let last = outcome.snapshots.last().context("no snapshot")?;
     output::write_snapshot_csv(&out.join("final.csv"), last)?;
     io::write_json(&out.join("summary.json"), &outcome.summary)?;

@@ -3,6 +3,7 @@
 pub mod cj;
 pub mod reactor;
 pub mod reference;
+pub mod refined;
 pub mod riemann;
 pub mod sedov;
 pub mod znd;
@@ -29,6 +30,8 @@ pub enum ExactError {
     Detonation(#[from] cj::CjError),
     #[error(transparent)]
     Znd(#[from] znd::ZndError),
+    #[error("refined reference: {0}")]
+    Refined(String),
 }
 
 /// The reference a scene names, if any.
@@ -141,6 +144,15 @@ pub fn for_scene(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError
                 *fit_from,
                 product.to_string(),
             ))))
+        }
+        ExactSpec::Refined {
+            particles,
+            analysis_lower,
+            analysis_upper,
+        } => {
+            let run = refined::RefinedRun::new(scene, *particles, *analysis_lower, *analysis_upper)
+                .map_err(ExactError::Refined)?;
+            Ok(Some(Box::new(run)))
         }
         ExactSpec::Reactor { reference } => {
             let reactor = reactor::Reactor::new(scene, *reference).ok_or_else(|| {

@@ -237,10 +237,67 @@ pub fn report(outcomes: &[StudyOutcome], revision: &str) -> String {
          solution computed by the code. Orders are fitted by least squares to log L1 = a + p log(spacing), \
          with the spacing (V/N)^(1/d); ± is one standard error.\n"
     );
-    for outcome in outcomes {
+    let (hard, others): (Vec<&StudyOutcome>, Vec<&StudyOutcome>) =
+        outcomes.iter().partition(|o| o.spec.hard_case);
+    for outcome in others {
         study_section(&mut page, outcome);
     }
+    if !hard.is_empty() {
+        hard_cases_section(&mut page, &hard);
+    }
     page
+}
+
+/// How the hard cases held up: for every case, whether it ran to its end
+/// time or stopped (and the diagnostic), the lowest ρ and e any particle
+/// reached, and the conservation errors; momentum net of what the walls
+/// pushed, with the walls' impulse beside it. Then each study's own section.
+fn hard_cases_section(page: &mut String, outcomes: &[&StudyOutcome]) {
+    let _ = writeln!(
+        page,
+        "# Hard cases
+
+Scenes chosen to break a solver (`studies/hard/`). A case that stops is listed          with the solver's diagnostic, never left out. Momentum error: |ΔP − J_wall| / Σ m|v|, the          momentum not accounted for by the walls' impulse J_wall (listed beside it); angular momentum          likewise about the domain's centre, net of the walls' torque.
+"
+    );
+    let _ = writeln!(
+        page,
+        "| study | variant | N | outcome | min ρ | min e | energy error | momentum error | J_wall | angular momentum error | steps | solve s |\n\
+         |---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for outcome in outcomes {
+        for case in &outcome.cases {
+            let s = &case.summary;
+            let ran = match &s.stopped {
+                Some(reason) => format!("stopped: {reason}"),
+                None => format!("ran to t = {}", significant(s.time, 4)),
+            };
+            let impulse = s
+                .wall_impulse
+                .iter()
+                .map(|j| significant(*j, 3))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let _ = writeln!(
+                page,
+                "| {} | {} | {} | {ran} | {} | {} | {:.2e} | {:.2e} | ({impulse}) | {} | {} | {:.2} |",
+                outcome.spec.name,
+                case.variant,
+                s.particles,
+                significant(s.min_rho, 4),
+                significant(s.min_e, 4),
+                s.energy_error,
+                s.momentum_error,
+                s.angular_momentum_error.map_or("–".into(), |e| format!("{e:.2e}")),
+                s.steps,
+                s.solve_seconds
+            );
+        }
+    }
+    let _ = writeln!(page);
+    for outcome in outcomes {
+        study_section(page, outcome);
+    }
 }
 
 fn study_section(page: &mut String, outcome: &StudyOutcome) {

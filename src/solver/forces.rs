@@ -17,6 +17,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let (domain, effects, terms) = (&self.config.domain, &self.effects, &self.force_terms);
         self.pair_sums.clear();
         self.pair_sums.resize(n, E::PairSum::default());
+        self.wall_acceleration.resize(n, Vector::zero());
         // The rates being computed are taken out of the particles while the
         // pass reads everything else of them (pair terms read no rates).
         let mut a = std::mem::take(&mut self.particles.a);
@@ -28,11 +29,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             &mut dedt[..n],
             &mut signal[..n],
             &mut self.pair_sums[..n],
+            &mut self.wall_acceleration[..n],
         )
             .into_par_iter()
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, (a_i, dedt_i, signal_i, sum))| {
+            .for_each(|(i, (a_i, dedt_i, signal_i, sum, wall_i))| {
                 let p = particles;
                 let ForceTerms {
                     kernel: kernel_i,
@@ -42,6 +44,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 let mut a = Vector::zero();
                 let mut dedt = 0.0;
                 let mut signal = c_i;
+                let mut wall = Vector::zero();
                 for (j, dx, r) in interacting(list, &p.x, &p.h, domain, i) {
                     if r == 0.0 {
                         continue;
@@ -71,10 +74,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     };
                     effects.pair(&pair, &mut force, sum);
                     signal = signal.max(force.signal);
-                    a -= unit * (p.m[j] * force.push);
+                    let push = unit * (p.m[j] * force.push);
+                    a -= push;
+                    if j >= n {
+                        wall -= push;
+                    }
                     dedt += p.m[j] * force.heat * w;
                 }
                 (*a_i, *dedt_i, *signal_i) = (a, dedt + effects.heating(i, p, sum), signal);
+                *wall_i = wall;
             });
         (self.particles.a, self.particles.dedt, self.particles.signal) = (a, dedt, signal);
         for (i, &sum) in self.pair_sums.iter().enumerate() {

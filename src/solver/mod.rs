@@ -12,8 +12,10 @@ mod audit;
 mod boundaries;
 mod density_pass;
 mod forces;
+mod ledger;
 
 pub use audit::Breakdown;
+pub use ledger::Ledger;
 
 use crate::domain::Domain;
 use crate::effects::{Effect, Registered};
@@ -135,6 +137,11 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     outgrown: Vec<f64>,
     /// Per particle, what the effects summed over its pairs.
     pair_sums: Vec<E::PairSum>,
+    /// Per particle, the acceleration the wall mirrors gave it (force pass).
+    wall_acceleration: Vec<Vector<D>>,
+    /// The walls' push at the latest rate evaluation.
+    wall_push_now: ledger::WallPush<D>,
+    ledger: Ledger<D>,
 }
 
 impl<const D: usize, E: Effect> Solver<D, E> {
@@ -162,8 +169,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             force_terms: Vec::new(),
             outgrown: Vec::new(),
             pair_sums: Vec::new(),
+            wall_acceleration: Vec::new(),
+            wall_push_now: Default::default(),
+            ledger: Ledger::default(),
         };
         solver.compute_rates(0.0)?;
+        solver.record_extremes();
         solver.dt_next = solver.audit()?;
         solver.dt_first = solver.dt_next;
         Ok(solver)
@@ -284,7 +295,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             });
         self.timings.integration += started.elapsed().as_secs_f64();
 
+        let push_before = self.wall_push_now;
         self.compute_rates(self.time + dt)?;
+        self.ledger.book(dt, push_before, self.wall_push_now);
 
         let started = Instant::now();
         let p = &mut self.particles;
@@ -304,6 +317,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             });
         self.time += dt;
         self.steps += 1;
+        self.record_extremes();
         self.timings.integration += started.elapsed().as_secs_f64();
         self.dt_next = self.audit()?;
         if !self.dt_first.is_finite() {
@@ -365,6 +379,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
         let started = Instant::now();
         self.compute_forces(n, mirror_sources);
+        self.wall_push_now = if mirror_sources.is_empty() {
+            Default::default()
+        } else {
+            self.wall_push(n)
+        };
         self.timings.forces += started.elapsed().as_secs_f64();
         Ok(())
     }

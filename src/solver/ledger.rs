@@ -1,0 +1,85 @@
+//! What a run passed through beside its state: the lowest density and
+//! energy any particle reached, and the impulse and angular impulse the
+//! wall mirrors gave the real particles, so that conservation can be
+//! checked net of what the walls did.
+
+use super::Solver;
+use crate::effects::Effect;
+use crate::particles::CHUNK;
+use crate::space::{accumulate, Vector};
+use rayon::prelude::*;
+
+/// The walls' push on the real particles at one rate evaluation: the force
+/// and the torque about the domain's centre.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct WallPush<const D: usize> {
+    force: Vector<D>,
+    torque: [f64; 3],
+}
+
+/// The extremes and the wall impulses of a run so far.
+#[derive(Clone, Copy, Debug)]
+pub struct Ledger<const D: usize> {
+    pub min_rho: f64,
+    pub min_e: f64,
+    /// ∫ F_wall dt.
+    pub wall_impulse: Vector<D>,
+    /// ∫ τ_wall dt about the domain's centre (zero in 1D).
+    pub wall_angular_impulse: [f64; 3],
+}
+
+impl<const D: usize> Default for Ledger<D> {
+    fn default() -> Self {
+        Self {
+            min_rho: f64::INFINITY,
+            min_e: f64::INFINITY,
+            wall_impulse: Vector::zero(),
+            wall_angular_impulse: [0.0; 3],
+        }
+    }
+}
+
+impl<const D: usize> Ledger<D> {
+    /// Books a leapfrog step of `dt` between pushes `before` and `after`:
+    /// the kicks use the rates at both ends, half a step each, so this is
+    /// exactly what the walls added to the momentum and angular momentum.
+    pub(super) fn book(&mut self, dt: f64, before: WallPush<D>, after: WallPush<D>) {
+        self.wall_impulse += (before.force + after.force) * (0.5 * dt);
+        accumulate(&mut self.wall_angular_impulse, before.torque, 0.5 * dt);
+        accumulate(&mut self.wall_angular_impulse, after.torque, 0.5 * dt);
+    }
+}
+
+impl<const D: usize, E: Effect> Solver<D, E> {
+    /// The walls' push from the per-particle wall accelerations of the
+    /// force pass, summed in index order so that any thread count agrees.
+    pub(super) fn wall_push(&self, n: usize) -> WallPush<D> {
+        let p = &self.particles;
+        let centre = self.config.domain.centre();
+        let mut push = WallPush::default();
+        for i in (0..n).filter(|&i| self.wall_acceleration[i] != Vector::zero()) {
+            let force = self.wall_acceleration[i] * p.m[i];
+            push.force += force;
+            accumulate(&mut push.torque, (p.x[i] - centre).cross(&force), 1.0);
+        }
+        push
+    }
+
+    /// Lowers the ledger's minima to the particles' current ρ and e.
+    pub(super) fn record_extremes(&mut self) {
+        let p = &self.particles;
+        let lowest = |values: &[f64]| {
+            values
+                .par_iter()
+                .with_min_len(CHUNK)
+                .copied()
+                .reduce(|| f64::INFINITY, f64::min)
+        };
+        self.ledger.min_rho = self.ledger.min_rho.min(lowest(&p.rho));
+        self.ledger.min_e = self.ledger.min_e.min(lowest(&p.e));
+    }
+
+    pub fn ledger(&self) -> Ledger<D> {
+        self.ledger
+    }
+}
