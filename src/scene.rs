@@ -10,6 +10,11 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
+mod shape;
+mod velocity;
+pub use shape::Shape;
+pub use velocity::{GreshoVortex, VelocityField};
+
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("{file}: cannot read the scene file: {reason}")]
@@ -42,7 +47,8 @@ pub struct Scene {
     #[serde(default)]
     pub effects: EffectsSpec,
     pub time_step: TimeStepControl,
-    /// Initial states, each on an axis-aligned box; together they tile the domain.
+    /// Initial states, each on an axis-aligned box (together they tile the
+    /// domain) or a round `shape` carved out of the boxes.
     pub regions: Vec<Region>,
     /// A point blast deposited on top of the regions' state.
     pub blast: Option<Blast>,
@@ -59,9 +65,29 @@ pub struct Blast {
     pub energy: f64,
     pub center: Vec<f64>,
     pub radius_in_h: f64,
-    /// Every other particle gets this fraction of the largest particle's
-    /// specific internal energy.
-    pub contrast: f64,
+    /// With `ambient = "contrast"`, every other particle gets this fraction
+    /// (in [0, 1)) of the largest particle's specific internal energy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contrast: Option<f64>,
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub ambient: Ambient,
+}
+
+/// What the particles' own energy becomes under a blast.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ambient {
+    /// Replaced: the deposit's particles get their share, every other one
+    /// `contrast` times the largest specific energy (a cold ambient gas).
+    #[default]
+    Contrast,
+    /// Kept: the deposit is added on top of the regions' energy (a warm
+    /// ambient gas); `contrast` is not used.
+    Region,
+}
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -105,11 +131,29 @@ pub struct KernelSpec {
     pub eta: f64,
 }
 
+/// An initial state on a box (`lower`, `upper`) or a round `shape`.
+///
+/// The particles are laid out on the box regions; those inside a round
+/// region then take its state and material (keeping the box's spacing), or,
+/// where the round region sets its own `count` or `spacing`, are replaced
+/// by its own layout. By default the scene's `particles.count` is shared
+/// out by mass (equal-mass particles); a region's `count` (particles in
+/// it) or `spacing` sets its own, and then every box region must set one.
+///
+/// The velocity is uniform (`v = [..]`, zero if absent) or a field
+/// (`velocity = { kind = .. }`, [`VelocityField`]), not both; `perturbation`
+/// adds to either. The specific energy is computed per particle, from the
+/// pressure at its position where the region gives `p`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Region {
+    /// The box's corners; left out for a round region.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub lower: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub upper: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Shape>,
     /// The region's material; may be left out when the scene has only one.
     #[serde(default)]
     pub material: Option<String>,
@@ -121,8 +165,22 @@ pub struct Region {
     pub e: Option<f64>,
     #[serde(default)]
     pub v: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<VelocityField>,
     #[serde(default)]
     pub perturbation: Option<Perturbation>,
+    /// The number of particles in the region (at most one of `count` and `spacing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<usize>,
+    /// The particle spacing in the region.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
+}
+
+/// A particle's initial velocity and specific internal energy.
+pub struct ParticleState {
+    pub v: Vec<f64>,
+    pub e: f64,
 }
 
 impl Region {
@@ -134,9 +192,15 @@ impl Region {
         }
     }
 
-    /// The specific internal energy of the region's state.
+    /// The specific internal energy of the region's state (at the centre
+    /// of a vortex).
     pub fn energy(&self, materials: &Materials) -> f64 {
-        match (self.e, self.p) {
+        self.energy_at_pressure(self.p, materials)
+    }
+
+    /// The specific internal energy from `e`, or else from the pressure `p`.
+    fn energy_at_pressure(&self, p: Option<f64>, materials: &Materials) -> f64 {
+        match (self.e, p) {
             (Some(e), _) => e,
             (None, Some(p)) => {
                 let id = self
@@ -148,6 +212,50 @@ impl Region {
             }
             (None, None) => unreachable!("validated: the region gives p or e"),
         }
+    }
+
+    /// The state a particle of this region at `x` starts with: the one
+    /// mapping from position to state that the initial conditions use.
+    pub fn state_at(&self, x: &[f64], domain: &DomainSpec, materials: &Materials) -> ParticleState {
+        let mut v = match (&self.v, &self.velocity) {
+            (_, Some(field)) => field.velocity(x),
+            (Some(v), None) => v.clone(),
+            (None, None) => vec![0.0; x.len()],
+        };
+        if let Some(perturbation) = &self.perturbation {
+            for (k, v) in v.iter_mut().enumerate() {
+                let (lo, hi) = (domain.lower[k], domain.upper[k]);
+                let phase =
+                    2.0 * std::f64::consts::PI * perturbation.modes[k] * (x[k] - lo) / (hi - lo);
+                *v += perturbation.amplitude * phase.sin();
+            }
+        }
+        let p = match (&self.velocity, self.p) {
+            (Some(field), Some(p)) => Some(field.pressure(p, x)),
+            (_, p) => p,
+        };
+        ParticleState {
+            v,
+            e: self.energy_at_pressure(p, materials),
+        }
+    }
+
+    /// The region's own particle spacing (from `spacing`, or `count` in its
+    /// `volume`), if it sets one.
+    pub fn own_spacing(&self, volume: f64, dim: usize) -> Option<f64> {
+        match (self.count, self.spacing) {
+            (Some(count), _) => Some((volume / count as f64).powf(1.0 / dim as f64)),
+            (None, spacing) => spacing,
+        }
+    }
+
+    /// The box's volume (an area in 2D, a length in 1D).
+    pub fn box_volume(&self) -> f64 {
+        self.lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(l, u)| u - l)
+            .product()
     }
 }
 
@@ -319,6 +427,7 @@ impl Scene {
     pub fn unshocked_region(&self) -> &Region {
         self.regions
             .iter()
+            .filter(|r| r.shape.is_none())
             .max_by(|a, b| a.upper[0].total_cmp(&b.upper[0]))
             .expect("validated: at least one region")
     }
@@ -407,25 +516,83 @@ impl Scene {
                 .validate(self, materials)
                 .map_err(within(&format!("regions[{r}]")))?;
             for (s, other) in self.regions.iter().enumerate().take(r) {
-                let overlap = (0..self.dim)
-                    .all(|k| region.lower[k] < other.upper[k] && other.lower[k] < region.upper[k]);
+                let overlap = match (&region.shape, &other.shape) {
+                    (None, None) => (0..self.dim).all(|k| {
+                        region.lower[k] < other.upper[k] && other.lower[k] < region.upper[k]
+                    }),
+                    (Some(a), Some(b)) => a.overlaps(b),
+                    // a round region is carved out of the boxes it lies in
+                    _ => false,
+                };
                 if overlap {
+                    let key = if region.shape.is_some() {
+                        "shape"
+                    } else {
+                        "lower"
+                    };
                     return Err((
-                        format!("regions[{r}].lower"),
+                        format!("regions[{r}].{key}"),
                         format!("overlaps regions[{s}]"),
                     ));
                 }
             }
-            covered += (0..self.dim)
-                .map(|k| region.upper[k] - region.lower[k])
-                .product::<f64>();
+            if region.shape.is_none() {
+                covered += region.box_volume();
+            }
         }
         let d = &self.domain;
         let volume: f64 = (0..self.dim).map(|k| d.upper[k] - d.lower[k]).product();
         if (covered - volume).abs() > 1e-9 * volume {
             return Err((
                 "regions".into(),
-                format!("must tile the domain: they cover {covered} of its volume {volume}"),
+                format!(
+                    "the box regions must tile the domain: they cover {covered} of its volume {volume}"
+                ),
+            ));
+        }
+        self.validate_layouts()
+    }
+
+    /// Either no box region sets its own `count` or `spacing` (the scene's
+    /// `particles.count` is shared out by mass) or every one does, and then
+    /// their total must be `particles.count` to within 10 % (what a summary
+    /// reports and a sweep sets).
+    fn validate_layouts(&self) -> Result<(), (String, String)> {
+        let boxes: Vec<(usize, &Region)> = self
+            .regions
+            .iter()
+            .enumerate()
+            .filter(|(_, region)| region.shape.is_none())
+            .collect();
+        let own = |region: &Region| region.count.is_some() || region.spacing.is_some();
+        let Some(&(first, _)) = boxes.iter().find(|(_, region)| own(region)) else {
+            return Ok(());
+        };
+        if let Some((r, _)) = boxes.iter().find(|(_, region)| !own(region)) {
+            return Err((
+                format!("regions[{r}].count"),
+                format!(
+                    "regions[{first}] sets its own count or spacing: every box region must \
+                     (or none, to share particles.count out by mass)"
+                ),
+            ));
+        }
+        let total: f64 = boxes
+            .iter()
+            .map(|(_, region)| {
+                let volume = region.box_volume();
+                let spacing = region.own_spacing(volume, self.dim).expect("set");
+                volume / spacing.powi(self.dim as i32)
+            })
+            .sum();
+        let count = self.particles.count as f64;
+        if !((total - count).abs() <= 0.1 * count) {
+            return Err((
+                "particles.count".into(),
+                format!(
+                    "the box regions' own counts and spacings give {total:.0} particles: \
+                     particles.count must be their total (got {count})"
+                ),
             ));
         }
         Ok(())
@@ -468,18 +635,25 @@ impl Region {
     fn validate(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
         let fail = |field: &str, reason: String| Err((field.to_string(), reason));
         let (dim, d) = (scene.dim, &scene.domain);
-        check_axes(&self.lower, dim, "lower")?;
-        check_axes(&self.upper, dim, "upper")?;
-        for k in 0..dim {
-            if !(d.lower[k] <= self.lower[k]
-                && self.lower[k] < self.upper[k]
-                && self.upper[k] <= d.upper[k])
-            {
+        match &self.shape {
+            Some(_) if !(self.lower.is_empty() && self.upper.is_empty()) => {
                 return fail(
-                    "upper",
-                    format!("axis {k}: the region must be a non-empty box inside the domain"),
+                    "shape",
+                    "a round region has no lower and upper: give either a box or a shape".into(),
                 );
             }
+            Some(shape) => shape.validate(dim, d).map_err(within("shape"))?,
+            None => self.validate_box(d, dim)?,
+        }
+        match (self.count, self.spacing) {
+            (Some(_), Some(_)) => {
+                return fail("count", "give at most one of count and spacing".into());
+            }
+            (Some(0), None) => return fail("count", "must be at least 1 (got 0)".into()),
+            (None, Some(s)) if !(s > 0.0 && s.is_finite()) => {
+                return fail("spacing", format!("must be positive (got {s})"));
+            }
+            _ => {}
         }
         let Some(material) = self.material_id(materials) else {
             return fail(
@@ -540,10 +714,38 @@ impl Region {
         if let Some(v) = &self.v {
             check_axes(v, dim, "v")?;
         }
+        if let Some(field) = &self.velocity {
+            if self.v.is_some() {
+                return fail(
+                    "velocity",
+                    "give either a uniform v or a velocity field, not both".into(),
+                );
+            }
+            field
+                .validate(dim, self.rho, self.p)
+                .map_err(within("velocity"))?;
+        }
         if let Some(perturbation) = &self.perturbation {
             check_axes(&perturbation.modes, dim, "perturbation.modes")?;
             if !perturbation.amplitude.is_finite() {
                 return fail("perturbation.amplitude", "must be finite".into());
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_box(&self, d: &DomainSpec, dim: usize) -> Result<(), (String, String)> {
+        check_axes(&self.lower, dim, "lower")?;
+        check_axes(&self.upper, dim, "upper")?;
+        for k in 0..dim {
+            if !(d.lower[k] <= self.lower[k]
+                && self.lower[k] < self.upper[k]
+                && self.upper[k] <= d.upper[k])
+            {
+                return Err((
+                    "upper".into(),
+                    format!("axis {k}: the region must be a non-empty box inside the domain"),
+                ));
             }
         }
         Ok(())
@@ -567,11 +769,26 @@ impl Blast {
                 return Err((key.into(), format!("must be positive (got {value})")));
             }
         }
-        if !(self.contrast > 0.0 && self.contrast < 1.0) {
-            return Err((
-                "blast.contrast".into(),
-                format!("must lie in (0, 1) (got {})", self.contrast),
-            ));
+        match (self.ambient, self.contrast) {
+            (Ambient::Contrast, Some(contrast)) if !(0.0..1.0).contains(&contrast) => {
+                return Err((
+                    "blast.contrast".into(),
+                    format!("must lie in [0, 1) (got {contrast})"),
+                ));
+            }
+            (Ambient::Contrast, None) => {
+                return Err((
+                    "blast.contrast".into(),
+                    "needed with ambient = \"contrast\" (the default)".into(),
+                ));
+            }
+            (Ambient::Region, Some(_)) => {
+                return Err((
+                    "blast.contrast".into(),
+                    "not used with ambient = \"region\": leave it out".into(),
+                ));
+            }
+            _ => {}
         }
         Ok(())
     }
@@ -755,6 +972,15 @@ impl ExactSpec {
 /// Prefixes the key of an error found inside a table with the table's key.
 fn within(table: &str) -> impl Fn((String, String)) -> (String, String) + '_ {
     move |(key, reason)| (format!("{table}.{key}"), reason)
+}
+
+/// The Euclidean distance between two points.
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// A coordinate list must have one finite entry per axis.

@@ -224,6 +224,10 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
         scene: scene.name.clone(),
         breakdown,
     };
+    let init_error = |error| RunError::Init {
+        scene: scene.name.clone(),
+        error,
+    };
     let config = SolverConfig::<D> {
         domain: Domain {
             lower: Vector::from_slice(&scene.domain.lower),
@@ -239,7 +243,7 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
         mut particles,
         owner,
         glass,
-    } = init::initial_particles::<D>(scene, &config.materials);
+    } = init::initial_particles::<D>(scene, &config.materials).map_err(init_error)?;
     let warnings = glass
         .into_iter()
         .filter(|(_, report)| !report.converged)
@@ -278,10 +282,8 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
     }
     if let Some(blast) = &scene.blast {
         let ambient_h = scene.kernel.eta * spacing;
-        init::deposit_blast(&mut particles, blast, ambient_h).map_err(|error| RunError::Init {
-            scene: scene.name.clone(),
-            error,
-        })?;
+        init::deposit_blast(&mut particles, blast, ambient_h, &config.domain)
+            .map_err(init_error)?;
     }
     let effects = effects();
     let solver = Solver::new(config, effects, particles).map_err(breakdown)?;

@@ -1,12 +1,14 @@
-//! Initial conditions: equal-mass particles laid out region by region, on
-//! a square or hexagonal lattice or as a relaxed glass (`glass`).
+//! Initial conditions: particles laid out region by region (equal-mass by
+//! default), on a square or hexagonal lattice or as a relaxed glass
+//! (`glass`), and the blast deposit.
 
 pub mod glass;
 
+use crate::domain::Domain;
 use crate::kernel::{Kernel, KernelKind, SUPPORT};
 use crate::materials::Materials;
 use crate::particles::Particles;
-use crate::scene::{Arrangement, Blast, Region, Scene};
+use crate::scene::{Ambient, Arrangement, Blast, Scene};
 use crate::space::Vector;
 pub use glass::{glass_in_box, GlassReport};
 
@@ -22,6 +24,12 @@ pub enum InitError {
         center: Vec<f64>,
         nearest: f64,
     },
+    #[error(
+        "key `regions[{region}]`: the region holds no particle at this resolution (carved \
+         out by a round region, or a round region smaller than the spacing: give it a count \
+         or spacing)"
+    )]
+    EmptyRegion { region: usize },
 }
 
 /// What [`initial_particles`] lays out.
@@ -38,91 +46,159 @@ pub struct Initial<const D: usize> {
 /// each of its region's material, the index of the region each one belongs
 /// to, and how the glass relaxations ended.
 ///
-/// Every region gets particles of (nearly) the same mass m = M / N, on a
-/// lattice of spacing (m/ρ)^(1/D) fitted to the region's box. A glass that
-/// did not relax is used all the same: `glass` tells.
-pub fn initial_particles<const D: usize>(scene: &Scene, materials: &Materials) -> Initial<D> {
-    let volume =
-        |region: &Region| -> f64 { (0..D).map(|k| region.upper[k] - region.lower[k]).product() };
-    let total_mass: f64 = scene.regions.iter().map(|r| r.rho * volume(r)).sum();
+/// By default every box region gets particles of (nearly) the same mass
+/// m = M / N, on a lattice of spacing (m/ρ)^(1/D) fitted to the region's
+/// box; a region's own `count` or `spacing` sets its lattice instead. Round
+/// regions are then carved out: the box particles inside one take its
+/// state (mass ∝ its density at the box's spacing), or are replaced by its
+/// own layout where it sets one. A glass that did not relax is used all
+/// the same: `glass` tells.
+pub fn initial_particles<const D: usize>(
+    scene: &Scene,
+    materials: &Materials,
+) -> Result<Initial<D>, InitError> {
+    let boxes = || {
+        scene
+            .regions
+            .iter()
+            .enumerate()
+            .filter(|(_, region)| region.shape.is_none())
+    };
+    let total_mass: f64 = boxes().map(|(_, r)| r.rho * r.box_volume()).sum();
     let target_mass = total_mass / scene.particles.count as f64;
+    // each particle's position, mass and region, before its state is set
+    let mut laid: Vec<(Vector<D>, f64, usize)> = Vec::new();
+    let mut glass = Vec::new();
+    for (r, region) in boxes() {
+        let volume = region.box_volume();
+        let spacing = region
+            .own_spacing(volume, D)
+            .unwrap_or_else(|| (target_mass / region.rho).powf(1.0 / D as f64));
+        let points = lay_out::<D>(scene, &region.lower, &region.upper, spacing, r, &mut glass);
+        let mass = region.rho * volume / points.len() as f64;
+        laid.extend(points.into_iter().map(|x| (x, mass, r)));
+    }
+    for (r, region) in scene.regions.iter().enumerate() {
+        let Some(shape) = &region.shape else {
+            continue;
+        };
+        let inside = |x: &Vector<D>| shape.contains(&x.0);
+        match region.own_spacing(shape.volume(D), D) {
+            None => {
+                for (_, mass, owner) in laid.iter_mut().filter(|(x, ..)| inside(x)) {
+                    *mass *= region.rho / scene.regions[*owner].rho;
+                    *owner = r;
+                }
+            }
+            Some(spacing) => {
+                laid.retain(|(x, ..)| !inside(x));
+                let (lower, upper) = shape.bounds();
+                let mut points = lay_out::<D>(scene, &lower, &upper, spacing, r, &mut glass);
+                points.retain(inside);
+                let mass = region.rho * shape.volume(D) / points.len() as f64;
+                laid.extend(points.into_iter().map(|x| (x, mass, r)));
+            }
+        }
+    }
+    // the masses are scaled per region by its median density later
+    if let Some(region) = (0..scene.regions.len()).find(|&r| laid.iter().all(|p| p.2 != r)) {
+        return Err(InitError::EmptyRegion { region });
+    }
+    let ids: Vec<u32> = scene
+        .regions
+        .iter()
+        .map(|region| {
+            region
+                .material_id(materials)
+                .expect("validated: the region's material exists") as u32
+        })
+        .collect();
     let (mut x, mut v, mut m, mut e, mut h) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let (mut owner, mut material, mut glass) = (Vec::new(), Vec::new(), Vec::new());
-    for (r, region) in scene.regions.iter().enumerate() {
-        let spacing = (target_mass / region.rho).powf(1.0 / D as f64);
-        let lattice = match scene.particles.arrangement {
-            Arrangement::Lattice => lattice_in_box::<D>(&region.lower, &region.upper, spacing),
-            Arrangement::Hexagonal => hexagonal_in_box::<D>(&region.lower, &region.upper, spacing),
-            Arrangement::Glass => {
-                let count = (volume(region) / spacing.powi(D as i32)).round().max(1.0) as usize;
-                let (points, report) =
-                    glass_in_box::<D>(&region.lower, &region.upper, count, scene.particles.seed);
-                glass.push((r, report));
-                points
-            }
-        };
-        let mass = region.rho * volume(region) / lattice.len() as f64;
-        let energy = region.energy(materials);
-        let id = region
-            .material_id(materials)
-            .expect("validated: the region's material exists") as u32;
-        let smoothing = scene.kernel.eta * (mass / region.rho).powf(1.0 / D as f64);
-        for position in lattice {
-            v.push(region_velocity(scene, region, &position));
-            x.push(position);
-            m.push(mass);
-            e.push(energy);
-            h.push(smoothing);
-            owner.push(r);
-            material.push(id);
-        }
+    let (mut owner, mut material) = (Vec::new(), Vec::new());
+    for (position, mass, r) in laid {
+        let region = &scene.regions[r];
+        let state = region.state_at(&position.0, &scene.domain, materials);
+        x.push(position);
+        v.push(Vector::from_slice(&state.v));
+        m.push(mass);
+        e.push(state.e);
+        h.push(scene.kernel.eta * (mass / region.rho).powf(1.0 / D as f64));
+        owner.push(r);
+        material.push(ids[r]);
     }
     let mut particles = Particles::new(x, v, m, e, h);
     particles.material = material;
-    Initial {
+    Ok(Initial {
         particles,
         owner,
         glass,
+    })
+}
+
+/// Points of about `spacing` in the box, in the scene's arrangement; a
+/// glass's report is kept under region `r`.
+fn lay_out<const D: usize>(
+    scene: &Scene,
+    lower: &[f64],
+    upper: &[f64],
+    spacing: f64,
+    r: usize,
+    glass: &mut Vec<(usize, GlassReport)>,
+) -> Vec<Vector<D>> {
+    match scene.particles.arrangement {
+        Arrangement::Lattice => lattice_in_box::<D>(lower, upper, spacing),
+        Arrangement::Hexagonal => hexagonal_in_box::<D>(lower, upper, spacing),
+        Arrangement::Glass => {
+            let volume: f64 = (0..D).map(|k| upper[k] - lower[k]).product();
+            let count = (volume / spacing.powi(D as i32)).round().max(1.0) as usize;
+            let (points, report) = glass_in_box::<D>(lower, upper, count, scene.particles.seed);
+            glass.push((r, report));
+            points
+        }
     }
 }
 
-/// Deposits the blast: particle i within the deposit radius R gets a share
-/// of the energy ∝ m_i W(r_i, R/2) (the kernel's support is 2h), and every
-/// other particle `contrast` times the largest specific energy. The energy
-/// deposited sums to the blast energy exactly.
+/// Deposits the blast: particle i within the deposit radius R (the minimum
+/// image's distance on periodic axes) gets a share of the energy
+/// ∝ m_i W(r_i, R/2) (the kernel's support is 2h). With `ambient =
+/// "contrast"` that share replaces its energy and every other particle gets
+/// `contrast` times the largest specific energy; with `"region"` the share
+/// is added to the particle's own energy. The energy deposited sums to the
+/// blast energy exactly.
 pub fn deposit_blast<const D: usize>(
     particles: &mut Particles<D>,
     blast: &Blast,
     ambient_h: f64,
+    domain: &Domain<D>,
 ) -> Result<(), InitError> {
     let kernel = Kernel::<D>::new(KernelKind::Cubic);
     let center = Vector::<D>::from_slice(&blast.center);
     let radius = blast.radius_in_h * ambient_h;
-    let weights: Vec<f64> = particles
+    let distances: Vec<f64> = particles
         .x
         .iter()
-        .map(|x| kernel.value((*x - center).norm(), radius / SUPPORT))
+        .map(|x| domain.separation(x, &center).norm())
+        .collect();
+    let weights: Vec<f64> = distances
+        .iter()
+        .map(|&r| kernel.value(r, radius / SUPPORT))
         .collect();
     let total: f64 = weights.iter().zip(&particles.m).map(|(w, m)| w * m).sum();
     if !(total > 0.0) {
-        let nearest = particles
-            .x
-            .iter()
-            .map(|x| (*x - center).norm())
-            .fold(f64::INFINITY, f64::min);
         return Err(InitError::EmptyDeposit {
             radius,
             center: blast.center.clone(),
-            nearest,
+            nearest: distances.iter().cloned().fold(f64::INFINITY, f64::min),
         });
     }
     let peak = weights.iter().cloned().fold(0.0, f64::max) * blast.energy / total;
     for (e, &w) in particles.e.iter_mut().zip(&weights) {
-        *e = if w > 0.0 {
-            w * blast.energy / total
-        } else {
-            blast.contrast * peak
+        let share = w * blast.energy / total;
+        *e = match (blast.ambient, blast.contrast) {
+            (Ambient::Region, _) => *e + share,
+            (Ambient::Contrast, _) if w > 0.0 => share,
+            (Ambient::Contrast, contrast) => contrast.expect("validated") * peak,
         };
     }
     Ok(())
@@ -149,23 +225,6 @@ fn lattice_in_box<const D: usize>(lower: &[f64], upper: &[f64], spacing: f64) ->
             point
         })
         .collect()
-}
-
-fn region_velocity<const D: usize>(scene: &Scene, region: &Region, x: &Vector<D>) -> Vector<D> {
-    let mut v = region
-        .v
-        .as_deref()
-        .map(Vector::from_slice)
-        .unwrap_or_default();
-    if let Some(perturbation) = &region.perturbation {
-        for k in 0..D {
-            let (lo, hi) = (scene.domain.lower[k], scene.domain.upper[k]);
-            let phase =
-                2.0 * std::f64::consts::PI * perturbation.modes[k] * (x[k] - lo) / (hi - lo);
-            v[k] += perturbation.amplitude * phase.sin();
-        }
-    }
-    v
 }
 
 /// Hexagonal (triangular) lattice in 2D with about `spacing` between
