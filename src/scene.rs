@@ -417,6 +417,22 @@ impl Scene {
         Materials::new(&self.materials).expect("validated materials")
     }
 
+    /// Sets the particle count to `n`, scaling the regions' own counts and
+    /// spacings with it so that a sweep refines every region alike.
+    pub fn set_particle_count(&mut self, n: usize) {
+        let ratio = n as f64 / self.particles.count as f64;
+        let dim = self.dim as f64;
+        for region in &mut self.regions {
+            if let Some(count) = &mut region.count {
+                *count = ((*count as f64 * ratio).round() as usize).max(1);
+            }
+            if let Some(spacing) = &mut region.spacing {
+                *spacing /= ratio.powf(1.0 / dim);
+            }
+        }
+        self.particles.count = n;
+    }
+
     /// Output times in order, ending with the end time.
     pub fn snapshot_times(&self) -> Vec<f64> {
         let mut times: Vec<f64> = self

@@ -675,7 +675,7 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
             let mut scene = base.clone();
             let (folder, tolerance) = match point {
                 Point::Particles(count) => {
-                    scene.particles.count = count;
+                    scene.set_particle_count(count);
                     (format!("{variant}-{count}"), None)
                 }
                 Point::Tolerance(tolerance) => {

@@ -391,7 +391,7 @@ fn load_scene(path: &Path, particles: Option<usize>) -> Result<Scene> {
         if n == 0 {
             bail!("--particles: must be at least 1");
         }
-        scene.particles.count = n;
+        scene.set_particle_count(n);
     }
     Ok(scene)
 }

@@ -34,7 +34,7 @@ impl RefinedRun {
     /// The scene's refined run at `particles` (run now, or read from the cache).
     pub fn new(scene: &Scene, particles: usize, lower: f64, upper: f64) -> Result<Self, String> {
         let mut refined = scene.clone();
-        refined.particles.count = particles;
+        refined.set_particle_count(particles);
         refined.exact = None;
         let snapshots = cached_or_run(&refined, &Path::new(CACHE).join(refined.hash()))?;
         let lines = snapshots.iter().map(Line::of).collect();
