@@ -4,7 +4,7 @@
 use crate::domain::Boundary;
 use crate::effects::{Context, EffectSpec, EffectsSpec};
 use crate::kernel::KernelKind;
-use crate::materials::{Explosive, MaterialSpec, Materials};
+use crate::materials::{Explosive, MaterialSpec, MaterialState, Materials};
 use crate::solver::TimeStepControl;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -246,24 +246,22 @@ impl Scene {
 
     /// Parses and validates scene text; `file` names it in errors.
     pub fn parse(text: &str, file: &Path) -> Result<Self, SceneError> {
-        let scene: Scene = serde_path_to_error::deserialize(toml::Deserializer::new(text))
-            .map_err(|e| {
-                let key = e.path().to_string();
-                let reason = e.into_inner().to_string().trim_end().to_string();
-                match key.as_str() {
-                    "." => SceneError::Malformed {
-                        file: file.to_path_buf(),
-                        reason,
-                    },
-                    _ => SceneError::Invalid {
-                        file: file.to_path_buf(),
-                        key,
-                        reason,
-                    },
-                }
-            })?;
+        let scene = serde_path_to_error::deserialize(toml::Deserializer::new(text))
+            .map_err(|e| deserialize_error(e, file))?;
+        Self::finish(scene, file)
+    }
+
+    /// Validates a scene given as a TOML value (a study variant's rewrite
+    /// of a scene file); `file` names it in errors.
+    pub fn from_value(value: toml::Value, file: &Path) -> Result<Self, SceneError> {
+        let scene =
+            serde_path_to_error::deserialize(value).map_err(|e| deserialize_error(e, file))?;
+        Self::finish(scene, file)
+    }
+
+    /// Loads the files the effects name (relative to `file`) and validates.
+    fn finish(mut scene: Scene, file: &Path) -> Result<Self, SceneError> {
         let folder = file.parent().unwrap_or(Path::new(""));
-        let mut scene = scene;
         scene
             .effects
             .load_files(folder)
@@ -278,14 +276,19 @@ impl Scene {
                     reason: e.reason,
                 },
             })?;
-        scene
-            .validate()
+        scene.revalidate(file)?;
+        Ok(scene)
+    }
+
+    /// Validates the scene again after a change (such as its particle
+    /// count, set by the command line or a study); `file` names it in errors.
+    pub fn revalidate(&self, file: &Path) -> Result<(), SceneError> {
+        self.validate()
             .map_err(|(key, reason)| SceneError::Invalid {
                 file: file.to_path_buf(),
                 key,
                 reason,
-            })?;
-        Ok(scene)
+            })
     }
 
     /// A fingerprint of everything that determines the run's numbers.
@@ -343,6 +346,7 @@ impl Scene {
     /// The first violated rule as (key, reason).
     fn validate(&self) -> Result<(), (String, String)> {
         let fail = |key: &str, reason: String| Err((key.to_string(), reason));
+        check_name(&self.name).map_err(|reason| ("name".to_string(), reason))?;
         if !(1..=3).contains(&self.dim) {
             return fail("dim", format!("must be 1, 2 or 3 (got {})", self.dim));
         }
@@ -365,10 +369,20 @@ impl Scene {
                 ),
             );
         }
+        if self.output_times.len() > MAX_OUTPUT_TIMES {
+            return fail(
+                "output_times",
+                format!(
+                    "at most {MAX_OUTPUT_TIMES} times (each is a snapshot kept and written), got {}",
+                    self.output_times.len()
+                ),
+            );
+        }
         self.domain.validate(self.dim)?;
         if self.particles.count == 0 {
             return fail("particles.count", "must be at least 1 (got 0)".into());
         }
+        self.check_memory()?;
         if self.particles.arrangement == Arrangement::Hexagonal && self.dim != 2 {
             return fail(
                 "particles.arrangement",
@@ -388,11 +402,101 @@ impl Scene {
             materials: &materials,
         })?;
         self.validate_regions(&materials)?;
+        self.check_step_count(&materials)?;
+        if let Some(burn) = &self.effects.burn {
+            if !self.domain.contains(&burn.origin) {
+                return fail(
+                    "effects.burn.origin",
+                    format!(
+                        "must lie inside the domain, or nothing burns (got {:?})",
+                        burn.origin
+                    ),
+                );
+            }
+        }
         if let Some(blast) = &self.blast {
             blast.validate(self)?;
         }
         if let Some(exact) = &self.exact {
             exact.validate(self, &materials)?;
+        }
+        Ok(())
+    }
+
+    /// The mean particle spacing (V/N)^(1/D) of the domain.
+    fn spacing(&self) -> f64 {
+        let d = &self.domain;
+        let volume: f64 = (0..self.dim).map(|k| d.upper[k] - d.lower[k]).product();
+        (volume / self.particles.count as f64).powf(1.0 / self.dim as f64)
+    }
+
+    /// Refuses a run whose particles, with the snapshots kept of them,
+    /// would not fit in the machine's available memory.
+    fn check_memory(&self) -> Result<(), (String, String)> {
+        let available = available_memory();
+        let n = self.particles.count as f64;
+        let solver = n * BYTES_PER_PARTICLE;
+        let snapshots = self.snapshot_times().len() as f64 * n * SNAPSHOT_BYTES_PER_PARTICLE;
+        let gib = |bytes: f64| bytes / (1u64 << 30) as f64;
+        if solver > available {
+            return Err((
+                "particles.count".into(),
+                format!(
+                    "{} particles need about {:.1} GiB, more than the {:.1} GiB available",
+                    self.particles.count,
+                    gib(solver),
+                    gib(available)
+                ),
+            ));
+        }
+        if solver + snapshots > available {
+            return Err((
+                "output_times".into(),
+                format!(
+                    "{} snapshots of {} particles need about {:.1} GiB with the run, more than the {:.1} GiB available",
+                    self.snapshot_times().len(),
+                    self.particles.count,
+                    gib(solver + snapshots),
+                    gib(available)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Refuses a scene whose initial signal speeds (sound speed, flow and
+    /// perturbation) would need an absurd number of Courant steps.
+    fn check_step_count(&self, materials: &Materials) -> Result<(), (String, String)> {
+        let h = self.kernel.eta * self.spacing();
+        for (r, region) in self.regions.iter().enumerate() {
+            let id = region.material_id(materials).expect("validated material");
+            let state = MaterialState::new(region.rho, region.energy(materials));
+            let c = materials.evaluate(id, &state).c;
+            let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let flow = region.v.as_deref().map_or(0.0, norm);
+            let wiggle = region
+                .perturbation
+                .as_ref()
+                .map_or(0.0, |p| p.amplitude.abs() * (self.dim as f64).sqrt());
+            let steps = self.end_time * (c + flow + wiggle) / (self.time_step.courant * h);
+            // NaN (a material without a sound speed at rest) is not refused here
+            if steps > MAX_ESTIMATED_STEPS {
+                let key = if wiggle > c.max(flow) {
+                    "perturbation.amplitude"
+                } else if flow > c {
+                    "v"
+                } else {
+                    "rho"
+                };
+                return Err((
+                    format!("regions[{r}].{key}"),
+                    format!(
+                        "signal speed {:e} (sound speed {c:e}) needs about {steps:.1e} time steps \
+                         to reach end_time, more than {MAX_ESTIMATED_STEPS:e}",
+                        c + flow + wiggle
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -573,8 +677,54 @@ impl Blast {
                 format!("must lie in (0, 1) (got {})", self.contrast),
             ));
         }
+        // the deposit must cover a few particles, and not the whole box
+        let in_spacings = self.radius_in_h * scene.kernel.eta;
+        if in_spacings < 1.0 {
+            return Err((
+                "blast.radius_in_h".into(),
+                format!(
+                    "the deposit radius ({} h = {in_spacings} particle spacings) must span at least one spacing",
+                    self.radius_in_h
+                ),
+            ));
+        }
+        let d = &scene.domain;
+        let radius = in_spacings * scene.spacing();
+        let half_box = (0..scene.dim)
+            .map(|k| 0.5 * (d.upper[k] - d.lower[k]))
+            .fold(f64::INFINITY, f64::min);
+        if radius >= half_box {
+            return Err((
+                "blast.radius_in_h".into(),
+                format!(
+                    "the deposit radius {radius:e} at {} particles covers the domain (half its \
+                     smallest extent is {half_box:e}): use more particles or a smaller radius",
+                    scene.particles.count
+                ),
+            ));
+        }
         Ok(())
     }
+}
+
+/// The fewest particle spacings an analysis window may span: fewer give an
+/// L1 error of a handful of particles, or of none.
+const MIN_ANALYSIS_SPACINGS: f64 = 4.0;
+
+/// An analysis window of `width` must span `MIN_ANALYSIS_SPACINGS` spacings.
+fn check_analysis_width(scene: &Scene, width: f64, key: &str) -> Result<(), (String, String)> {
+    let spacing = scene.spacing();
+    if !(width >= MIN_ANALYSIS_SPACINGS * spacing) {
+        return Err((
+            key.into(),
+            format!(
+                "the analysis window ({width:e} wide) spans fewer than {MIN_ANALYSIS_SPACINGS} \
+                 particle spacings ({spacing:e} at {} particles)",
+                scene.particles.count
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// A detonation speed fitted over the output times from `fit_from` needs two of them.
@@ -620,6 +770,26 @@ impl ExactSpec {
                 if !(analysis_lower < analysis_upper) {
                     return fail("exact.analysis_upper", "must exceed exact.analysis_lower");
                 }
+                let d = &scene.domain;
+                for (key, x) in [
+                    ("exact.analysis_lower", analysis_lower),
+                    ("exact.analysis_upper", analysis_upper),
+                ] {
+                    if !(d.lower[0] <= *x && *x <= d.upper[0]) {
+                        return Err((
+                            key.into(),
+                            format!(
+                                "must lie inside the domain [{}, {}] (got {x})",
+                                d.lower[0], d.upper[0]
+                            ),
+                        ));
+                    }
+                }
+                check_analysis_width(
+                    scene,
+                    analysis_upper - analysis_lower,
+                    "exact.analysis_upper",
+                )?;
             }
             ExactSpec::Detonation { origin, fit_from } => {
                 let context = Context {
@@ -740,16 +910,51 @@ impl ExactSpec {
                         "sedov needs a blast and one ambient region of an ideal gas",
                     );
                 }
-                if !(*analysis_radius > 0.0) {
+                if !(*analysis_radius > 0.0 && analysis_radius.is_finite()) {
                     return Err((
                         "exact.analysis_radius".into(),
-                        format!("must be positive (got {analysis_radius})"),
+                        format!("must be positive and finite (got {analysis_radius})"),
                     ));
                 }
+                // r_shock ≈ (E t² / ρ)^(1/(D+2)): the similarity scaling, with α ≈ 1
+                let blast = scene.blast.as_ref().expect("checked above");
+                let rho = scene.regions[0].rho;
+                let r_shock = (blast.energy * scene.end_time.powi(2) / rho)
+                    .powf(1.0 / (scene.dim + 2) as f64);
+                check_analysis_width(scene, analysis_radius * r_shock, "exact.analysis_radius")?;
             }
         }
         Ok(())
     }
+}
+
+/// The most output times a scene may ask for.
+const MAX_OUTPUT_TIMES: usize = 10_000;
+
+/// The most time steps a scene's initial state may need (estimated from
+/// its signal speeds): beyond it a run takes days, or never ends.
+const MAX_ESTIMATED_STEPS: f64 = 1e8;
+
+/// Memory a particle takes while a scene runs: its fields, the solver's
+/// per-particle state and its share of the neighbour list (generous).
+const BYTES_PER_PARTICLE: f64 = 2048.0;
+
+/// Memory a particle takes in one kept snapshot (its fields and a few extra columns).
+const SNAPSHOT_BYTES_PER_PARTICLE: f64 = 160.0;
+
+/// The machine's available memory (MemAvailable in /proc/meminfo), or
+/// 16 GiB where it cannot be read.
+fn available_memory() -> f64 {
+    static AVAILABLE: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *AVAILABLE.get_or_init(|| {
+        let kib = std::fs::read_to_string("/proc/meminfo")
+            .ok()
+            .and_then(|text| {
+                let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+                line.split_whitespace().nth(1)?.parse::<f64>().ok()
+            });
+        kib.map_or(16.0 * (1u64 << 30) as f64, |kib| kib * 1024.0)
+    })
 }
 
 /// Prefixes the key of an error found inside a table with the table's key.
@@ -767,6 +972,61 @@ fn check_axes(values: &[f64], dim: usize, key: &str) -> Result<(), (String, Stri
     }
     if let Some(v) = values.iter().find(|v| !v.is_finite()) {
         return Err((key.into(), format!("entries must be finite (got {v})")));
+    }
+    Ok(())
+}
+
+/// The error of a scene that does not deserialize, with its key and a
+/// reason whose echoed source lines are cut short (a deeply nested or
+/// minified input would echo all of itself).
+fn deserialize_error<E: std::fmt::Display>(
+    error: serde_path_to_error::Error<E>,
+    file: &Path,
+) -> SceneError {
+    let key = error.path().to_string();
+    let reason = bounded(error.into_inner().to_string().trim_end());
+    match key.as_str() {
+        "." => SceneError::Malformed {
+            file: file.to_path_buf(),
+            reason,
+        },
+        _ => SceneError::Invalid {
+            file: file.to_path_buf(),
+            key,
+            reason,
+        },
+    }
+}
+
+/// The longest line of a message's echoed input, in characters.
+const MAX_ECHO: usize = 200;
+
+/// `text` with every line longer than `MAX_ECHO` characters cut there.
+pub fn bounded(text: &str) -> String {
+    text.lines()
+        .map(|line| match line.char_indices().nth(MAX_ECHO) {
+            Some((cut, _)) => format!("{}… (cut)", &line[..cut]),
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The longest name accepted for a scene, study or variant.
+const MAX_NAME: usize = 64;
+
+/// Names become folder names under reports/: only a plain file name is
+/// safe (letters, digits, `_`, `-` and `.`, not `.` or `..`), non-empty
+/// and at most `MAX_NAME` characters.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let plain = name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+    if name.is_empty() || name.len() > MAX_NAME || !plain || name == "." || name == ".." {
+        return Err(format!(
+            "`{}` is not a safe file name: use 1 to {MAX_NAME} letters, digits, `_`, `-` or `.` (not `.` or `..`)",
+            bounded(name)
+        ));
     }
     Ok(())
 }

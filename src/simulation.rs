@@ -23,6 +23,15 @@ pub enum RunError {
     Exact { scene: String, reason: ExactError },
     #[error("scene `{scene}`: {error}")]
     Init { scene: String, error: InitError },
+    #[error(
+        "scene `{scene}`: {quantity} = {value} against the exact solution: no particle \
+         in the analysis region, or a state without a finite value"
+    )]
+    NonFinite {
+        scene: String,
+        quantity: String,
+        value: f64,
+    },
 }
 
 /// The solver's particles, effect fields and (where the materials define
@@ -214,7 +223,30 @@ fn run_in<const D: usize>(
         neighbor_list_builds: solver.neighbor_list_builds(),
         warnings,
     };
+    if let Some((quantity, value)) = non_finite_measure(&summary) {
+        return Err(RunError::NonFinite {
+            scene: scene.name.clone(),
+            quantity,
+            value,
+        });
+    }
     Ok(RunOutcome { summary, snapshots })
+}
+
+/// The first L1 error or figure of merit that is not finite, by name: no
+/// NaN is written as if it were a result.
+fn non_finite_measure(summary: &Summary) -> Option<(String, f64)> {
+    let l1 = summary.l1.iter().flat_map(|l1| {
+        [("l1_rho", l1.rho), ("l1_v", l1.v), ("l1_p", l1.p)]
+            .into_iter()
+            .chain(l1.y.map(|y| ("l1_y", y)))
+            .map(|(name, value)| (name.to_string(), value))
+    });
+    let figures = summary
+        .figures
+        .iter()
+        .map(|(name, &value)| (format!("figure {name}"), value));
+    l1.chain(figures).find(|(_, value)| !value.is_finite())
 }
 
 /// The solver at t = 0 for `scene`, the mean initial particle spacing, and

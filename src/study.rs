@@ -11,7 +11,7 @@ use crate::exact::{self, ExactError, Reference};
 use crate::io::{self, WriteError};
 use crate::metrics::{fit_power_law, FitError, L1Errors, PowerLawFit};
 use crate::output::{self, SnapshotError};
-use crate::scene::{Scene, SceneError};
+use crate::scene::{check_name, Scene, SceneError};
 use crate::simulation::{self, RunError, Summary, ThreadsError};
 use crate::snapshot::Snapshot;
 use crate::solver::PhaseTimings;
@@ -417,25 +417,19 @@ impl Study {
                 let key = e.path().to_string();
                 fail(&key, e.into_inner().to_string().trim_end().to_string())
             })?;
+        check_name(&spec.name).map_err(|reason| fail("name", reason))?;
         let axis = spec.axis();
         match axis {
             Axis::Particles => {
-                if spec.counts.is_empty() {
-                    return Err(fail("counts", "the particle list is empty".into()));
-                }
-                if spec.quick_counts.is_empty() {
-                    return Err(fail("quick_counts", "the particle list is empty".into()));
-                }
-                if let Some(&n) = spec
-                    .counts
-                    .iter()
-                    .chain(&spec.quick_counts)
-                    .find(|&&n| n == 0)
-                {
-                    return Err(fail(
-                        "counts",
-                        format!("particle counts must be at least 1 (got {n})"),
-                    ));
+                let variant_counts = spec.variants.iter().enumerate().filter_map(|(k, v)| {
+                    Some((format!("variants[{k}].counts"), v.counts.as_ref()?))
+                });
+                let lists = [
+                    ("counts".to_string(), &spec.counts),
+                    ("quick_counts".to_string(), &spec.quick_counts),
+                ];
+                for (key, list) in lists.into_iter().chain(variant_counts) {
+                    check_counts(list).map_err(|reason| fail(&key, reason))?;
                 }
             }
             Axis::Tolerance => {
@@ -490,12 +484,32 @@ impl Study {
                 if Quantity::from_name(name).is_none() {
                     return Err(fail(&key, "not a quantity: use rho, v, p or y".into()));
                 }
-                if !value.is_finite() {
+                if !(value.is_finite() && *value >= 0.0) {
                     return Err(fail(
                         &key,
-                        format!("the threshold must be a finite number (got {value})"),
+                        format!("the threshold must be a finite number ≥ 0 (got {value})"),
                     ));
                 }
+            }
+        }
+        let energy = spec.gate.max_energy_error;
+        if !(energy.is_finite() && energy >= 0.0) {
+            return Err(fail(
+                "gate.max_energy_error",
+                format!("the threshold must be a finite number ≥ 0 (got {energy})"),
+            ));
+        }
+        for (k, variant) in spec.variants.iter().enumerate() {
+            let key = format!("variants[{k}].name");
+            check_name(&variant.name).map_err(|reason| fail(&key, reason))?;
+            if spec.variants[..k].iter().any(|v| v.name == variant.name) {
+                return Err(fail(
+                    &key,
+                    format!(
+                        "`{}` is named twice (their cases would overwrite each other)",
+                        variant.name
+                    ),
+                ));
             }
         }
         let tolerance_only = [
@@ -522,7 +536,9 @@ impl Study {
                     format!("cannot read the scene file {}: {e}", scene_file.display()),
                 )
             })?;
-            Ok((Scene::parse(&scene_text, &scene_file)?, scene_file))
+            let scene =
+                Scene::parse(&scene_text, &scene_file).map_err(|e| fail(key, e.to_string()))?;
+            Ok((scene, scene_file))
         };
         let (base, scene_file) = read_scene("scene", &spec.scene)?;
         let variants = if spec.variants.is_empty() {
@@ -543,6 +559,18 @@ impl Study {
                     };
                     let scene = apply_variant(&own, variant, &own_file)
                         .map_err(|reason| fail(&format!("variants[{k}].set"), reason))?;
+                    let counts = match &variant.counts {
+                        Some(counts) => [("quick_counts", &spec.quick_counts), ("counts", counts)],
+                        None => [
+                            ("quick_counts", &spec.quick_counts),
+                            ("counts", &spec.counts),
+                        ],
+                    };
+                    for (list, counts) in counts {
+                        check_scene_at_counts(&scene, &own_file, counts).map_err(|reason| {
+                            fail(list, format!("variant `{}`: {reason}", variant.name))
+                        })?;
+                    }
                     if axis == Axis::Tolerance && variant.counts.is_some() {
                         return Err(fail(
                             &format!("variants[{k}].counts"),
@@ -583,6 +611,15 @@ impl Study {
                 ));
             }
         }
+        if spec.variants.is_empty() {
+            for (list, counts) in [
+                ("quick_counts", &spec.quick_counts),
+                ("counts", &spec.counts),
+            ] {
+                check_scene_at_counts(&variants[0].scene, &scene_file, counts)
+                    .map_err(|reason| fail(list, reason))?;
+            }
+        }
         Ok(Self {
             spec,
             file: path.to_path_buf(),
@@ -621,6 +658,43 @@ impl Study {
     }
 }
 
+/// The fewest particles a case of a sweep may have.
+const MIN_COUNT: usize = 2;
+
+/// A list of particle counts is non-empty, each at least `MIN_COUNT`,
+/// and each given once.
+fn check_counts(counts: &[usize]) -> Result<(), String> {
+    if counts.is_empty() {
+        return Err("the particle list is empty".into());
+    }
+    if let Some(n) = counts.iter().find(|&&n| n < MIN_COUNT) {
+        return Err(format!(
+            "particle counts must be at least {MIN_COUNT} (got {n})"
+        ));
+    }
+    if let Some((k, n)) = counts
+        .iter()
+        .enumerate()
+        .find(|(k, n)| counts[..*k].contains(n))
+    {
+        return Err(format!("the count {n} is given twice (entry {k})"));
+    }
+    Ok(())
+}
+
+/// The scene is valid at every count of the list (a deposit or an analysis
+/// window may cover too few particles at one, memory not suffice at another).
+fn check_scene_at_counts(scene: &Scene, file: &Path, counts: &[usize]) -> Result<(), String> {
+    for &count in counts {
+        let mut scene = scene.clone();
+        scene.particles.count = count;
+        scene
+            .revalidate(file)
+            .map_err(|e| format!("N={count}: {e}"))?;
+    }
+    Ok(())
+}
+
 /// The scene with the variant's keys set, validated like a scene file.
 fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Result<Scene, String> {
     let mut value = toml::Value::try_from(base).map_err(|e| e.to_string())?;
@@ -638,8 +712,8 @@ fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Resu
         }
         *slot = new.clone();
     }
-    let text = toml::to_string(&value).map_err(|e| e.to_string())?;
-    Scene::parse(&text, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
+    // from the value, not a rewritten text: its line numbers would be of the rewrite
+    Scene::from_value(value, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
 }
 
 /// How a sweep runs.

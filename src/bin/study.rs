@@ -33,9 +33,12 @@ struct Cli {
     full: bool,
 }
 
+// Every command takes a negative number as a value (`allow_negative_numbers`):
+// `--time -1` is then refused as out of range, not as an unexpected argument.
 #[derive(Subcommand)]
 enum Command {
     /// Sweep a study's particle counts; writes reports/<study>/ (results.csv, plots).
+    #[command(allow_negative_numbers = true)]
     Sweep {
         study: PathBuf,
         /// The quick sweep (CI's gate) instead of the full one.
@@ -45,6 +48,7 @@ enum Command {
         threads: Threads,
     },
     /// Run one scene; writes DIR/final.csv and DIR/summary.json.
+    #[command(allow_negative_numbers = true)]
     Run {
         scene: PathBuf,
         /// Override the scene's particle count.
@@ -60,6 +64,7 @@ enum Command {
     #[command(subcommand)]
     Exact(ExactCommand),
     /// Measure solver throughput (particle-steps per second) on a scene.
+    #[command(allow_negative_numbers = true)]
     Bench {
         #[arg(default_value = "studies/bench_box2d.toml")]
         scene: PathBuf,
@@ -95,6 +100,7 @@ fn parse_threads(text: &str) -> Result<usize> {
 #[derive(Subcommand)]
 enum ExactCommand {
     /// Exact ideal-gas Riemann problem (Toro): CSV x,rho,v,p.
+    #[command(allow_negative_numbers = true)]
     Riemann {
         /// Left state RHO,U,P.
         #[arg(long, value_parser = parse_state, allow_hyphen_values = true)]
@@ -120,6 +126,7 @@ enum ExactCommand {
     /// shock (the last row is the post-shock state). Planar convention (Kamm &
     /// Timmes 2007): E is the energy of one half space x ≥ 0, so a slab that
     /// blasts both ways carries 2E.
+    #[command(allow_negative_numbers = true)]
     Sedov {
         #[arg(long)]
         gamma: f64,
@@ -139,12 +146,14 @@ enum ExactCommand {
     },
     /// Chapman–Jouguet state of a JWL explosive (defaults: TNT, the paper's
     /// Table 1, SI units): JSON {D, p, rho, u} and the plateau behind the Taylor wave.
+    #[command(allow_negative_numbers = true)]
     Cj {
         #[command(flatten)]
         explosive: Explosive,
     },
     /// The exact detonation profile started at x = 0 (CJ front, Taylor wave,
     /// products at rest): CSV x,rho,v,p for x from 0 to the end of the slab.
+    #[command(allow_negative_numbers = true)]
     Taylor {
         #[arg(long)]
         time: f64,
@@ -161,6 +170,7 @@ enum ExactCommand {
     /// x,lambda,rho,u,p (x behind the shock, u in the lab frame, the shock
     /// running into gas at rest), from the shock to the reaction's end (ten
     /// half-reaction lengths when it never ends).
+    #[command(allow_negative_numbers = true)]
     Znd {
         #[arg(long)]
         gamma: f64,
@@ -387,6 +397,7 @@ fn load_scene(path: &Path, particles: Option<usize>) -> Result<Scene> {
             bail!("--particles: must be at least 1");
         }
         scene.particles.count = n;
+        scene.revalidate(path).context("--particles")?;
     }
     Ok(scene)
 }
@@ -399,7 +410,8 @@ fn run_scene(
 ) -> Result<()> {
     let scene = load_scene(path, particles)?;
     let out = out.unwrap_or_else(|| Path::new("reports/runs").join(&scene.name));
-    let outcome = simulation::with_threads(threads, || simulation::run(&scene, |_, _| {}))??;
+    let outcome = simulation::with_threads(threads, || simulation::run(&scene, |_, _| {}))?
+        .with_context(|| path.display().to_string())?;
     let last = outcome.snapshots.last().context("no snapshot")?;
     output::write_snapshot_csv(&out.join("final.csv"), last)?;
     io::write_json(&out.join("summary.json"), &outcome.summary)?;

@@ -4,6 +4,9 @@
 use super::{EosOutput, MaterialState};
 use serde::{Deserialize, Serialize};
 
+/// The largest γ accepted: real gases lie between 1 and 5/3.
+pub const MAX_GAMMA: f64 = 10.0;
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IdealGas {
@@ -36,6 +39,13 @@ impl IdealGas {
             return Err((
                 "gamma".into(),
                 format!("must be greater than 1 (got {})", self.gamma),
+            ));
+        }
+        // a γ far above any gas's makes sound speeds, and so the step count, absurd
+        if self.gamma > MAX_GAMMA {
+            return Err((
+                "gamma".into(),
+                format!("must be at most {MAX_GAMMA} (got {})", self.gamma),
             ));
         }
         if let Some(cv) = self.cv {

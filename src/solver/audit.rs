@@ -27,8 +27,8 @@ pub struct Breakdown {
 
 impl<const D: usize, E: Effect> Solver<D, E> {
     /// Checks every particle's state (the lowest-indexed fault breaks the
-    /// run) and returns the largest stable time step.
-    pub(super) fn audit(&self) -> Result<f64, Breakdown> {
+    /// run) and returns the largest stable time step and the particle that sets it.
+    pub(super) fn audit(&self) -> Result<(f64, usize), Breakdown> {
         let control = self.config.time_step;
         let p = &self.particles;
         let (first_fault, (dt, limiting)) = (0..p.len())
@@ -83,7 +83,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 },
             ));
         }
-        Ok(dt)
+        Ok((dt, limiting))
     }
 
     /// The first quantity of particle i (if it exists) that is not physical.

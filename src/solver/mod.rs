@@ -16,7 +16,7 @@ mod forces;
 pub use audit::Breakdown;
 
 use crate::domain::Domain;
-use crate::effects::{Effect, Registered};
+use crate::effects::{Effect, Fault, Registered};
 use crate::kernel::{Kernel, KernelAt};
 use crate::materials::{MaterialState, Materials};
 use crate::neighbor_list::NeighborList;
@@ -30,6 +30,10 @@ use std::time::Instant;
 /// A neighbour list is kept while every support could still grow by this
 /// factor within what it covers, so that the h iteration rarely outgrows it.
 const H_GROWTH: f64 = 1.05;
+
+/// A time step below this fraction of the time to reach stops the run:
+/// time would (nearly) stop advancing.
+const MIN_DT_FRACTION: f64 = 1e-12;
 
 /// Rebuilds of the neighbour list within one evaluation before giving up.
 const MAX_REBUILDS: usize = 4;
@@ -47,6 +51,12 @@ pub struct TimeStepControl {
     /// hot one must not be driven below zero energy within one step.
     #[serde(default = "default_energy_factor")]
     pub energy: f64,
+    /// A run that would take more steps stops with an error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+    /// A run still stepping after this many seconds (from its set-up) stops with an error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_wall_seconds: Option<f64>,
 }
 
 fn default_force_factor() -> f64 {
@@ -68,6 +78,18 @@ impl TimeStepControl {
             if !(value > 0.0 && value <= 1.0) {
                 return Err((key.into(), format!("must lie in (0, 1] (got {value})")));
             }
+        }
+        if self.max_steps == Some(0) {
+            return Err(("max_steps".into(), "must be at least 1 (got 0)".into()));
+        }
+        if let Some(seconds) = self
+            .max_wall_seconds
+            .filter(|s| !(*s > 0.0 && s.is_finite()))
+        {
+            return Err((
+                "max_wall_seconds".into(),
+                format!("must be positive and finite (got {seconds})"),
+            ));
         }
         Ok(())
     }
@@ -120,6 +142,10 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     time: f64,
     steps: u64,
     dt_next: f64,
+    /// The particle whose criteria set `dt_next`.
+    dt_limiting: usize,
+    /// When the solver was set up, for `max_wall_seconds`.
+    started: Instant,
     /// The first finite step, the scale of a collapse.
     dt_first: f64,
     /// Half-step velocity and energy of the leapfrog.
@@ -153,6 +179,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             time: 0.0,
             steps: 0,
             dt_next: 0.0,
+            dt_limiting: 0,
+            started: Instant::now(),
             dt_first: 0.0,
             v_half: Vec::new(),
             e_half: Vec::new(),
@@ -164,7 +192,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             pair_sums: Vec::new(),
         };
         solver.compute_rates(0.0)?;
-        solver.dt_next = solver.audit()?;
+        (solver.dt_next, solver.dt_limiting) = solver.audit()?;
         solver.dt_first = solver.dt_next;
         Ok(solver)
     }
@@ -232,11 +260,53 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         mut progress: impl FnMut(&Self),
     ) -> Result<(), Breakdown> {
         while self.time < t_stop {
+            self.check_progress(t_stop)?;
             self.step_toward(t_stop)?;
             progress(self);
         }
         self.update_eos();
         self.audit().map(|_| ())
+    }
+
+    /// Stops a run whose next step would not advance time (by
+    /// `MIN_DT_FRACTION` of `t_stop`), or that reached `max_steps` or
+    /// `max_wall_seconds`; the particle named is the one limiting the step.
+    fn check_progress(&self, t_stop: f64) -> Result<(), Breakdown> {
+        let control = self.config.time_step;
+        let stop = |quantity, value, reason| {
+            Err(self.breakdown(
+                self.dt_limiting,
+                Fault {
+                    quantity,
+                    value,
+                    reason,
+                },
+            ))
+        };
+        let dt = self.dt_next;
+        if dt < MIN_DT_FRACTION * t_stop || self.time + dt == self.time {
+            return stop(
+                "dt",
+                dt,
+                "time step below 1e-12 of the time to reach: time stops advancing",
+            );
+        }
+        if control.max_steps.is_some_and(|max| self.steps >= max) {
+            return stop(
+                "steps",
+                self.steps as f64,
+                "time_step.max_steps reached before the end time",
+            );
+        }
+        let seconds = self.started.elapsed().as_secs_f64();
+        if control.max_wall_seconds.is_some_and(|max| seconds > max) {
+            return stop(
+                "wall_seconds",
+                seconds,
+                "time_step.max_wall_seconds reached before the end time",
+            );
+        }
+        Ok(())
     }
 
     /// One step of the stable size, shortened so as to land on `t_stop`
@@ -305,7 +375,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.time += dt;
         self.steps += 1;
         self.timings.integration += started.elapsed().as_secs_f64();
-        self.dt_next = self.audit()?;
+        (self.dt_next, self.dt_limiting) = self.audit()?;
         if !self.dt_first.is_finite() {
             self.dt_first = self.dt_next;
         }
@@ -420,6 +490,8 @@ mod tests {
                 courant: 0.3,
                 force: 0.25,
                 energy: 0.3,
+                max_steps: None,
+                max_wall_seconds: None,
             },
         };
         let particles = Particles::new(

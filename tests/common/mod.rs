@@ -44,6 +44,8 @@ pub fn open_line(length: f64, materials: Materials) -> SolverConfig<1> {
             courant: 0.3,
             force: 0.25,
             energy: 0.3,
+            max_steps: None,
+            max_wall_seconds: None,
         },
     }
 }
