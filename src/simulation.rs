@@ -174,7 +174,7 @@ fn run_in<const D: usize>(
         reason,
     })?;
     let started = Instant::now();
-    let (mut solver, spacing, warnings) = solver_for::<D>(scene)?;
+    let (mut solver, spacing, mut warnings) = solver_for::<D>(scene)?;
     let setup_seconds = started.elapsed().as_secs_f64();
     let stepping = Instant::now();
     let n = solver.particles().len();
@@ -192,6 +192,16 @@ fn run_in<const D: usize>(
     let momentum_scale: f64 = (0..n).map(|i| p.m[i] * p.v[i].norm()).sum();
     let momentum_change = p.total_momentum(n) - momentum_start;
     let last = snapshots.last().expect("the end time is always a snapshot");
+    // a figure the particles do not define (no front found yet) is left out, with a warning
+    let (figures, undefined): (BTreeMap<String, f64>, BTreeMap<String, f64>) = reference
+        .as_deref()
+        .map(|r| r.figures(&snapshots))
+        .unwrap_or_default()
+        .into_iter()
+        .partition(|(_, value)| value.is_finite());
+    warnings.extend(undefined.iter().map(|(name, value)| {
+        format!("figure {name} is undefined (the particles give {value}): left out")
+    }));
     let summary = Summary {
         scene: scene.name.clone(),
         scene_hash: scene.hash(),
@@ -212,12 +222,7 @@ fn run_in<const D: usize>(
         spacing,
         mean_h: p.h.iter().sum::<f64>() / n as f64,
         l1: reference.as_deref().map(|r| metrics::l1_errors(last, r)),
-        figures: reference
-            .as_deref()
-            .map(|r| r.figures(&snapshots))
-            .unwrap_or_default()
-            .into_iter()
-            .collect(),
+        figures,
         effects: solver.counters(),
         phase_seconds: solver.timings(),
         neighbor_list_builds: solver.neighbor_list_builds(),
@@ -233,20 +238,15 @@ fn run_in<const D: usize>(
     Ok(RunOutcome { summary, snapshots })
 }
 
-/// The first L1 error or figure of merit that is not finite, by name: no
-/// NaN is written as if it were a result.
+/// The first L1 error that is not finite, by name: no NaN is written as
+/// if it were a result.
 fn non_finite_measure(summary: &Summary) -> Option<(String, f64)> {
-    let l1 = summary.l1.iter().flat_map(|l1| {
-        [("l1_rho", l1.rho), ("l1_v", l1.v), ("l1_p", l1.p)]
-            .into_iter()
-            .chain(l1.y.map(|y| ("l1_y", y)))
-            .map(|(name, value)| (name.to_string(), value))
-    });
-    let figures = summary
-        .figures
-        .iter()
-        .map(|(name, &value)| (format!("figure {name}"), value));
-    l1.chain(figures).find(|(_, value)| !value.is_finite())
+    let l1 = summary.l1?;
+    [("l1_rho", l1.rho), ("l1_v", l1.v), ("l1_p", l1.p)]
+        .into_iter()
+        .chain(l1.y.map(|y| ("l1_y", y)))
+        .find(|(_, value)| !value.is_finite())
+        .map(|(name, value)| (name.to_string(), value))
 }
 
 /// The solver at t = 0 for `scene`, the mean initial particle spacing, and

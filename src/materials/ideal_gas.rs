@@ -45,7 +45,7 @@ impl IdealGas {
         if self.gamma > MAX_GAMMA {
             return Err((
                 "gamma".into(),
-                format!("must be at most {MAX_GAMMA} (got {})", self.gamma),
+                format!("must be at most {MAX_GAMMA} (got {:e})", self.gamma),
             ));
         }
         if let Some(cv) = self.cv {
