@@ -32,6 +32,15 @@ pub enum RunError {
         breakdown: Breakdown,
         outcome: Box<RunOutcome>,
     },
+    #[error(
+        "scene `{scene}`: {quantity} = {value} against the exact solution: no particle \
+         in the analysis region, or a state without a finite value"
+    )]
+    NonFinite {
+        scene: String,
+        quantity: String,
+        value: f64,
+    },
 }
 
 /// The solver's particles, effect fields and (where the materials define
@@ -225,7 +234,25 @@ fn run_in<const D: usize>(
     summary.setup_seconds = setup_seconds;
     summary.solve_seconds = solve_seconds;
     summary.wall_seconds = setup_seconds + solve_seconds;
+    if let Some((quantity, value)) = non_finite_measure(&summary) {
+        return Err(RunError::NonFinite {
+            scene: scene.name.clone(),
+            quantity,
+            value,
+        });
+    }
     Ok(RunOutcome { summary, snapshots })
+}
+
+/// The first L1 error that is not finite, by name: no NaN is written as
+/// if it were a result.
+fn non_finite_measure(summary: &Summary) -> Option<(String, f64)> {
+    let l1 = summary.l1?;
+    [("l1_rho", l1.rho), ("l1_v", l1.v), ("l1_p", l1.p)]
+        .into_iter()
+        .chain(l1.y.map(|y| ("l1_y", y)))
+        .find(|(_, value)| !value.is_finite())
+        .map(|(name, value)| (name.to_string(), value))
 }
 
 /// The conserved totals at the start of a run.
@@ -280,6 +307,16 @@ impl Summary {
             unexplained.sqrt() / scale
         });
         let measured = reference.zip(snapshots.last());
+        // a figure the particles do not define (no front found yet) is left out, with a warning
+        let (figures, undefined): (BTreeMap<String, f64>, BTreeMap<String, f64>) = reference
+            .map(|r| r.figures(snapshots))
+            .unwrap_or_default()
+            .into_iter()
+            .partition(|(_, value)| value.is_finite());
+        let mut warnings = warnings;
+        warnings.extend(undefined.iter().map(|(name, value)| {
+            format!("figure {name} is undefined (the particles give {value}): left out")
+        }));
         Summary {
             scene: scene.name.clone(),
             scene_hash: scene.hash(),
@@ -306,11 +343,7 @@ impl Summary {
             spacing,
             mean_h: p.h.iter().sum::<f64>() / n as f64,
             l1: measured.map(|(r, last)| metrics::l1_errors(last, r)),
-            figures: reference
-                .map(|r| r.figures(snapshots))
-                .unwrap_or_default()
-                .into_iter()
-                .collect(),
+            figures,
             effects: solver.counters(),
             phase_seconds: solver.timings(),
             neighbor_list_builds: solver.neighbor_list_builds(),
