@@ -4,7 +4,7 @@
 use crate::domain::Boundary;
 use crate::effects::{Context, EffectSpec, EffectsSpec};
 use crate::kernel::KernelKind;
-use crate::materials::{Explosive, MaterialSpec, Materials};
+use crate::materials::{Eos, Explosive, MaterialSpec, Materials};
 use crate::solver::TimeStepControl;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -164,7 +164,8 @@ pub struct Perturbation {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ExactSpec {
     /// A shock tube: the two regions are the left and right states, split at
-    /// their common face; errors are measured inside [lower, upper].
+    /// their common face, each of an ideal gas or JWL products (two
+    /// materials allowed); errors are measured inside [lower, upper].
     Riemann {
         analysis_lower: f64,
         analysis_upper: f64,
@@ -173,6 +174,26 @@ pub enum ExactSpec {
     /// cylindrical or spherical by dimension) in the ambient region, measured
     /// for r ≤ `analysis_radius` × r_shock.
     Sedov { analysis_radius: f64 },
+    /// Noh's implosion: the one region, of an ideal gas (its γ) at ρ₀ and
+    /// p₀ ≈ 0, streams at `speed` (|v|, by default 1) toward `center` (a
+    /// point in 3D, a line in 2D, a plane in 1D). Errors are measured for
+    /// `core_radius` ≤ r ≤ `analysis_radius`, both in shock radii r_s =
+    /// (γ − 1) |v| t / 2 (e.g. 0.5 and 1.5); the particles within the core
+    /// give the wall-heating figures `center_rho_error` and `center_e_error`.
+    Noh {
+        center: Vec<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        speed: Option<f64>,
+        analysis_radius: f64,
+        core_radius: f64,
+    },
+    /// The steady Gresho–Chan vortex about `center` (2D): the one region,
+    /// of an ideal gas at ρ = 1, with its pressure p on the axis; errors of
+    /// ρ, the azimuthal velocity and p for r ≤ `analysis_radius` (absolute).
+    Vortex {
+        center: Vec<f64>,
+        analysis_radius: f64,
+    },
     /// A planar detonation from `origin` through the slab: the CJ front,
     /// the Taylor wave and the products at rest, from the JWL products and
     /// the explosive's energy e (the detonation energy). The explosive is
@@ -222,6 +243,8 @@ impl ExactSpec {
         match self {
             ExactSpec::Riemann { .. } => "exact Riemann solution",
             ExactSpec::Sedov { .. } => "Sedov–Taylor similarity solution",
+            ExactSpec::Noh { .. } => "Noh implosion",
+            ExactSpec::Vortex { .. } => "Gresho–Chan vortex",
             ExactSpec::Detonation { .. } => "CJ front and Taylor wave",
             ExactSpec::Znd { .. } => "steady ZND profile at the measured front",
             ExactSpec::Reactor {
@@ -609,12 +632,19 @@ impl ExactSpec {
                 analysis_lower,
                 analysis_upper,
             } => {
-                let one_gas =
-                    scene.regions.len() == 2 && gamma(0).is_some() && gamma(0) == gamma(1);
-                if scene.dim != 1 || !one_gas {
+                let gas_or_jwl = |region: &Region| {
+                    region.material_id(materials).is_some_and(|id| {
+                        matches!(materials.eos(id), Eos::IdealGas(_) | Eos::Jwl(_))
+                    })
+                };
+                if scene.dim != 1
+                    || scene.regions.len() != 2
+                    || !scene.regions.iter().all(gas_or_jwl)
+                {
                     return fail(
                         "exact.kind",
-                        "riemann needs a 1D scene with exactly two regions of one ideal gas",
+                        "riemann needs a 1D scene with exactly two regions, each of an ideal gas \
+                         or JWL products",
                     );
                 }
                 if !(analysis_lower < analysis_upper) {
@@ -733,6 +763,62 @@ impl ExactSpec {
                     );
                 }
             }
+            ExactSpec::Noh {
+                center,
+                speed,
+                analysis_radius,
+                core_radius,
+            } => {
+                if !(1..=3).contains(&scene.dim) || scene.regions.len() != 1 || gamma(0).is_none() {
+                    return fail(
+                        "exact.kind",
+                        "noh needs a 1D, 2D or 3D scene with one region of an ideal gas",
+                    );
+                }
+                check_center(scene, center)?;
+                if let Some(speed) = speed {
+                    if !(*speed > 0.0 && speed.is_finite()) {
+                        return Err((
+                            "exact.speed".into(),
+                            format!("must be positive (got {speed})"),
+                        ));
+                    }
+                }
+                if !(*core_radius >= 0.0 && core_radius < analysis_radius) {
+                    return Err((
+                        "exact.core_radius".into(),
+                        format!(
+                            "must be non-negative and below exact.analysis_radius \
+                             (got {core_radius} and {analysis_radius})"
+                        ),
+                    ));
+                }
+            }
+            ExactSpec::Vortex {
+                center,
+                analysis_radius,
+            } => {
+                let unit_density = scene.regions.first().is_some_and(|r| r.rho == 1.0);
+                if scene.dim != 2 || scene.regions.len() != 1 || gamma(0).is_none() {
+                    return fail(
+                        "exact.kind",
+                        "vortex needs a 2D scene with one region of an ideal gas",
+                    );
+                }
+                if !unit_density {
+                    return fail(
+                        "regions[0].rho",
+                        "the Gresho–Chan vortex's pressure balances its velocity at rho = 1 only",
+                    );
+                }
+                check_center(scene, center)?;
+                if !(*analysis_radius > 0.0) {
+                    return Err((
+                        "exact.analysis_radius".into(),
+                        format!("must be positive (got {analysis_radius})"),
+                    ));
+                }
+            }
             ExactSpec::Sedov { analysis_radius } => {
                 if scene.blast.is_none() || scene.regions.len() != 1 || gamma(0).is_none() {
                     return fail(
@@ -755,6 +841,18 @@ impl ExactSpec {
 /// Prefixes the key of an error found inside a table with the table's key.
 fn within(table: &str) -> impl Fn((String, String)) -> (String, String) + '_ {
     move |(key, reason)| (format!("{table}.{key}"), reason)
+}
+
+/// The centre of a radial solution: one finite entry per axis, inside the domain.
+fn check_center(scene: &Scene, center: &[f64]) -> Result<(), (String, String)> {
+    check_axes(center, scene.dim, "exact.center")?;
+    if !scene.domain.contains(center) {
+        return Err((
+            "exact.center".into(),
+            format!("must lie inside the domain (got {center:?})"),
+        ));
+    }
+    Ok(())
 }
 
 /// A coordinate list must have one finite entry per axis.

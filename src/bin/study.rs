@@ -5,11 +5,12 @@
 
 use anyhow::{bail, Context, Result};
 use blastsph::exact::cj::{plateau_summary, TaylorWave};
-use blastsph::exact::riemann::{Primitive, RiemannProblem};
+use blastsph::exact::riemann::Primitive;
+use blastsph::exact::riemann_eos::{EosRiemannProblem, Fluid};
 use blastsph::exact::sedov::{Geometry, SedovSolution};
 use blastsph::exact::znd::{ZndProblem, ZndSolution};
 use blastsph::io;
-use blastsph::materials::Jwl;
+use blastsph::materials::{IdealGas, Jwl};
 use blastsph::output;
 use blastsph::report::markdown;
 use blastsph::scene::Scene;
@@ -94,7 +95,8 @@ fn parse_threads(text: &str) -> Result<usize> {
 
 #[derive(Subcommand)]
 enum ExactCommand {
-    /// Exact ideal-gas Riemann problem (Toro): CSV x,rho,v,p.
+    /// Exact Riemann problem (Toro), an ideal gas or JWL products on each
+    /// side: CSV x,rho,v,p.
     Riemann {
         /// Left state RHO,U,P.
         #[arg(long, value_parser = parse_state, allow_hyphen_values = true)]
@@ -102,8 +104,15 @@ enum ExactCommand {
         /// Right state RHO,U,P.
         #[arg(long, value_parser = parse_state, allow_hyphen_values = true)]
         right: Primitive,
+        /// γ of a side that names no EOS.
         #[arg(long)]
-        gamma: f64,
+        gamma: Option<f64>,
+        /// The left side's EOS: ideal:GAMMA or jwl:tnt.
+        #[arg(long, value_parser = Fluid::parse)]
+        left_eos: Option<Fluid>,
+        /// The right side's EOS: ideal:GAMMA or jwl:tnt.
+        #[arg(long, value_parser = Fluid::parse)]
+        right_eos: Option<Fluid>,
         #[arg(long)]
         time: f64,
         /// Position of the initial discontinuity.
@@ -416,6 +425,8 @@ fn print_exact(command: ExactCommand) -> Result<()> {
             left,
             right,
             gamma,
+            left_eos,
+            right_eos,
             time,
             x0,
             xmin,
@@ -426,7 +437,12 @@ fn print_exact(command: ExactCommand) -> Result<()> {
             if !(xmin < xmax) {
                 bail!("--xmin must be below --xmax");
             }
-            let problem = RiemannProblem::new(left, right, gamma, x0)?;
+            let ideal = gamma.map(|gamma| Fluid::IdealGas(IdealGas { gamma, cv: None }));
+            let (Some(left_eos), Some(right_eos)) = (left_eos.or(ideal), right_eos.or(ideal))
+            else {
+                bail!("give --gamma, or --left-eos and --right-eos");
+            };
+            let problem = EosRiemannProblem::new((left_eos, left), (right_eos, right), x0)?;
             print_profile("x", xmin, xmax, points, |x| {
                 let s = problem.sample(x, time);
                 (s.rho, s.v, s.p)

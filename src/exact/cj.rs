@@ -26,14 +26,14 @@ const FRONT_ULPS: f64 = 4.0;
 const RHO_FLOOR: f64 = 1e-3;
 
 /// Five-point Gauss–Legendre nodes and weights on [−1, 1].
-const GAUSS_NODES: [f64; 5] = [
+pub(crate) const GAUSS_NODES: [f64; 5] = [
     -0.906_179_845_938_664,
     -0.538_469_310_105_683_1,
     0.0,
     0.538_469_310_105_683_1,
     0.906_179_845_938_664,
 ];
-const GAUSS_WEIGHTS: [f64; 5] = [
+pub(crate) const GAUSS_WEIGHTS: [f64; 5] = [
     0.236_926_885_056_189_1,
     0.478_628_670_499_366_5,
     0.568_888_888_888_888_9,
@@ -43,8 +43,8 @@ const GAUSS_WEIGHTS: [f64; 5] = [
 
 /// The isentrope of the JWL products through a given state, in closed form.
 #[derive(Clone, Copy, Debug)]
-struct Isentrope {
-    jwl: Jwl,
+pub(crate) struct Isentrope {
+    pub(crate) jwl: Jwl,
     /// K in ρ₀ e_s = (A/R₁) e^(−R₁V) + (B/R₂) e^(−R₂V) + K V^(−ω).
     k: f64,
 }
@@ -54,7 +54,7 @@ impl Isentrope {
         jwl.a / jwl.r1 * (-jwl.r1 * v).exp() + jwl.b / jwl.r2 * (-jwl.r2 * v).exp()
     }
 
-    fn through(jwl: &Jwl, rho: f64, e: f64) -> Self {
+    pub(crate) fn through(jwl: &Jwl, rho: f64, e: f64) -> Self {
         let v = jwl.rho0 / rho;
         let k = (jwl.rho0 * e - Self::exponential_part(jwl, v)) * v.powf(jwl.omega);
         Self { jwl: *jwl, k }
@@ -66,7 +66,7 @@ impl Isentrope {
     }
 
     /// (e, p, c²) on the isentrope at density `rho`.
-    fn state(&self, rho: f64) -> (f64, f64, f64) {
+    pub(crate) fn state(&self, rho: f64) -> (f64, f64, f64) {
         let e = self.energy(rho);
         (
             e,

@@ -1,16 +1,23 @@
 //! Reference solutions the particles are measured against.
 
 pub mod cj;
+pub mod noh;
 pub mod reactor;
 pub mod reference;
 pub mod riemann;
+pub mod riemann_eos;
 pub mod sedov;
+pub mod vortex;
 pub mod znd;
 
 use crate::effects::{Context, EffectSpec};
+use crate::materials::Eos;
 use crate::scene::{ExactSpec, Region, Scene};
-pub use reference::{Detonation, Reference, SedovBlast, ShockTube, ZndDetonation};
+pub use reference::{
+    Detonation, NohImplosion, Reference, SedovBlast, ShockTube, Vortex, ZndDetonation,
+};
 pub use riemann::Primitive;
+use riemann_eos::{EosRiemannProblem, Fluid};
 
 /// Why a scene's exact solution cannot be made.
 #[derive(Debug, thiserror::Error)]
@@ -52,20 +59,23 @@ pub fn for_scene(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError
             analysis_lower,
             analysis_upper,
         } => {
-            let gamma = gamma("Riemann", &scene.regions[0])?;
             let mut sides = scene.regions.clone();
             sides.sort_by(|a, b| a.lower[0].total_cmp(&b.lower[0]));
-            let state = |r: &Region| Primitive {
-                rho: r.rho,
-                v: r.v.as_ref().map_or(0.0, |v| v[0]),
-                p: (gamma - 1.0) * r.rho * r.energy(&materials),
+            let side = |r: &Region| {
+                let fluid = match r.material_id(&materials).map(|id| materials.eos(id)) {
+                    Some(Eos::IdealGas(gas)) => Fluid::IdealGas(*gas),
+                    Some(Eos::Jwl(jwl)) => Fluid::Jwl(*jwl),
+                    _ => return Err(unsuited("Riemann", "an ideal gas or JWL products")),
+                };
+                let state = Primitive {
+                    rho: r.rho,
+                    v: r.v.as_ref().map_or(0.0, |v| v[0]),
+                    p: fluid.pressure(r.rho, r.energy(&materials)),
+                };
+                Ok((fluid, state))
             };
-            let problem = riemann::RiemannProblem::new(
-                state(&sides[0]),
-                state(&sides[1]),
-                gamma,
-                sides[0].upper[0],
-            )?;
+            let problem =
+                EosRiemannProblem::new(side(&sides[0])?, side(&sides[1])?, sides[0].upper[0])?;
             Ok(Some(Box::new(ShockTube {
                 problem,
                 lower: *analysis_lower,
@@ -91,6 +101,39 @@ pub fn for_scene(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError
             Ok(Some(Box::new(SedovBlast {
                 solution,
                 center: blast.center.clone(),
+                analysis_radius: *analysis_radius,
+            })))
+        }
+        ExactSpec::Noh {
+            center,
+            speed,
+            analysis_radius,
+            core_radius,
+        } => {
+            let solution = noh::NohSolution {
+                gamma: gamma("Noh", &scene.regions[0])?,
+                dim: scene.dim,
+                rho0: scene.regions[0].rho,
+                speed: speed.unwrap_or(1.0),
+            };
+            Ok(Some(Box::new(NohImplosion {
+                solution,
+                center: center.clone(),
+                analysis_radius: *analysis_radius,
+                core_radius: *core_radius,
+            })))
+        }
+        ExactSpec::Vortex {
+            center,
+            analysis_radius,
+        } => {
+            let region = &scene.regions[0];
+            let gamma = gamma("vortex", region)?;
+            let p_center = (gamma - 1.0) * region.rho * region.energy(&materials);
+            Ok(Some(Box::new(Vortex {
+                vortex: vortex::GreshoVortex { p_center },
+                rho: region.rho,
+                center: center.clone(),
                 analysis_radius: *analysis_radius,
             })))
         }

@@ -2,8 +2,11 @@
 //! profile coordinate, with the figures a study records beside the norms.
 
 use super::cj::TaylorWave;
-use super::riemann::{Primitive, RiemannProblem};
+use super::noh::NohSolution;
+use super::riemann::Primitive;
+use super::riemann_eos::EosRiemannProblem;
 use super::sedov::SedovSolution;
+use super::vortex::GreshoVortex;
 use super::znd::ZndSolution;
 use crate::snapshot::Snapshot;
 
@@ -128,9 +131,57 @@ pub fn species_l1(snapshot: &Snapshot, reference: &dyn Reference) -> Option<f64>
     Some(error / volume)
 }
 
+/// The distance of `position` from `center`.
+pub fn radius(position: &[f64], center: &[f64]) -> f64 {
+    position
+        .iter()
+        .zip(center)
+        .map(|(x, c)| (x - c).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The component of `velocity` away from `center` (0 at the centre).
+pub fn radial_velocity(position: &[f64], center: &[f64], velocity: &[f64]) -> f64 {
+    let r = radius(position, center);
+    if r == 0.0 {
+        return 0.0;
+    }
+    position
+        .iter()
+        .zip(center)
+        .zip(velocity)
+        .map(|((x, c), v)| (x - c) * v)
+        .sum::<f64>()
+        / r
+}
+
+/// The particles' density averaged in shells of the reference's (radial)
+/// coordinate over [0, r_max], about one particle spacing thick (a single
+/// particle is dominated by noise); empty shells give 0.
+fn shell_means(snapshot: &Snapshot, reference: &dyn Reference, r_max: f64) -> Vec<f64> {
+    let spacing =
+        (r_max.powi(snapshot.dim as i32) / snapshot.len() as f64).powf(1.0 / snapshot.dim as f64);
+    let bins = ((r_max / spacing).ceil() as usize).max(8);
+    let mut sum = vec![0.0; bins];
+    let mut count = vec![0usize; bins];
+    for i in 0..snapshot.len() {
+        let r = reference.coordinate(&snapshot.position(i));
+        let bin = (r / r_max * bins as f64) as usize;
+        if bin < bins {
+            sum[bin] += snapshot.rho[i];
+            count[bin] += 1;
+        }
+    }
+    sum.iter()
+        .zip(&count)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+        .collect()
+}
+
 /// A shock tube measured inside a window.
 pub struct ShockTube {
-    pub problem: RiemannProblem,
+    pub problem: EosRiemannProblem,
     pub lower: f64,
     pub upper: f64,
 }
@@ -160,24 +211,8 @@ impl SedovBlast {
     /// peak, to halfway between the peak and the ambient density.
     fn particle_shock(&self, snapshot: &Snapshot) -> (f64, f64) {
         let r_max = self.analysis_radius * self.solution.shock_radius(snapshot.time);
-        let spacing = (r_max.powi(snapshot.dim as i32) / snapshot.len() as f64)
-            .powf(1.0 / snapshot.dim as f64);
-        let bins = ((r_max / spacing).ceil() as usize).max(8);
-        let mut sum = vec![0.0; bins];
-        let mut count = vec![0usize; bins];
-        for i in 0..snapshot.len() {
-            let r = self.coordinate(&snapshot.position(i));
-            let bin = (r / r_max * bins as f64) as usize;
-            if bin < bins {
-                sum[bin] += snapshot.rho[i];
-                count[bin] += 1;
-            }
-        }
-        let mean: Vec<f64> = sum
-            .iter()
-            .zip(&count)
-            .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
-            .collect();
+        let mean = shell_means(snapshot, self, r_max);
+        let bins = mean.len();
         let peak = (0..bins)
             .max_by(|&a, &b| mean[a].total_cmp(&mean[b]))
             .expect("bins");
@@ -201,26 +236,11 @@ impl Reference for SedovBlast {
     }
 
     fn coordinate(&self, position: &[f64]) -> f64 {
-        position
-            .iter()
-            .zip(&self.center)
-            .map(|(x, c)| (x - c).powi(2))
-            .sum::<f64>()
-            .sqrt()
+        radius(position, &self.center)
     }
 
     fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
-        let r = self.coordinate(position);
-        if r == 0.0 {
-            return 0.0;
-        }
-        position
-            .iter()
-            .zip(&self.center)
-            .zip(velocity)
-            .map(|((x, c), v)| (x - c) * v)
-            .sum::<f64>()
-            / r
+        radial_velocity(position, &self.center, velocity)
     }
 
     fn state(&self, s: f64, t: f64) -> Primitive {
@@ -244,6 +264,147 @@ impl Reference for SedovBlast {
             ("shock_radius_exact".into(), exact),
             ("shock_radius_ratio".into(), shock / exact),
         ]
+    }
+}
+
+/// Noh's implosion toward `center`, measured for `core_radius` ≤ r/r_s ≤
+/// `analysis_radius` (both in shock radii r_s): inside the core the
+/// particles carry the wall heating of artificial viscosity (Noh 1987,
+/// §V: ρ too low, e too high at the centre), which the figures report
+/// apart instead of letting it dominate the norms.
+pub struct NohImplosion {
+    pub solution: NohSolution,
+    pub center: Vec<f64>,
+    pub analysis_radius: f64,
+    pub core_radius: f64,
+}
+
+impl NohImplosion {
+    /// Where the shell-averaged density, coming from outside, first reaches
+    /// halfway between the stagnated gas and the inflow just ahead of the
+    /// shock, interpolated between the centres of shells holding particles
+    /// (the outermost crossing, so the wall-heating dip at the centre does
+    /// not count).
+    fn particle_shock(&self, snapshot: &Snapshot) -> f64 {
+        let exact = self.solution.shock_radius(snapshot.time);
+        let r_max = self.analysis_radius * exact;
+        let mean = shell_means(snapshot, self, r_max);
+        let ahead = self
+            .solution
+            .state(exact * (1.0 + 1e-12), snapshot.time)
+            .rho;
+        let level = 0.5 * (self.solution.post_shock().rho + ahead);
+        let width = r_max / mean.len() as f64;
+        // (shell centre, mean) of the shells holding particles
+        let shells: Vec<(f64, f64)> = (0..mean.len())
+            .filter(|&k| mean[k] > 0.0)
+            .map(|k| ((k as f64 + 0.5) * width, mean[k]))
+            .collect();
+        match shells.iter().rposition(|&(_, rho)| rho >= level) {
+            Some(k) if k + 1 < shells.len() => {
+                let ((r_in, a), (r_out, b)) = (shells[k], shells[k + 1]);
+                r_in + (a - level) / (a - b) * (r_out - r_in)
+            }
+            Some(_) => r_max,
+            None => f64::NAN,
+        }
+    }
+}
+
+impl Reference for NohImplosion {
+    fn coordinate_name(&self) -> &'static str {
+        "r"
+    }
+
+    fn coordinate(&self, position: &[f64]) -> f64 {
+        radius(position, &self.center)
+    }
+
+    fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
+        radial_velocity(position, &self.center, velocity)
+    }
+
+    fn state(&self, s: f64, t: f64) -> Primitive {
+        self.solution.state(s, t)
+    }
+
+    fn analysis(&self, t: f64) -> (f64, f64) {
+        let r_s = self.solution.shock_radius(t);
+        (self.core_radius * r_s, self.analysis_radius * r_s)
+    }
+
+    /// At the end time: the mean ρ and e of the particles within the core
+    /// against the stagnated gas's (`center_rho_error`, `center_e_error`:
+    /// mean / exact − 1, NaN for an empty core) and the shock radius seen in
+    /// the particles against r_s.
+    fn figures(&self, snapshots: &[Snapshot]) -> Vec<(String, f64)> {
+        let last = snapshots.last().expect("the end time is always a snapshot");
+        let core = self.core_radius * self.solution.shock_radius(last.time);
+        let (mut count, mut rho, mut e) = (0usize, 0.0, 0.0);
+        for i in 0..last.len() {
+            if self.coordinate(&last.position(i)) <= core {
+                count += 1;
+                rho += last.rho[i];
+                e += last.e[i];
+            }
+        }
+        let n = count as f64;
+        let shock = self.particle_shock(last);
+        let exact = self.solution.shock_radius(last.time);
+        vec![
+            (
+                "center_rho_error".into(),
+                rho / n / self.solution.post_shock().rho - 1.0,
+            ),
+            (
+                "center_e_error".into(),
+                e / n / self.solution.post_shock_energy() - 1.0,
+            ),
+            ("shock_radius".into(), shock),
+            ("shock_radius_exact".into(), exact),
+            ("shock_radius_error".into(), shock / exact - 1.0),
+        ]
+    }
+}
+
+/// The Gresho–Chan vortex about `center` in gas of density `rho`, measured
+/// for r ≤ `analysis_radius` (absolute); the flow velocity is the
+/// azimuthal component, positive counter-clockwise.
+pub struct Vortex {
+    pub vortex: GreshoVortex,
+    pub rho: f64,
+    pub center: Vec<f64>,
+    pub analysis_radius: f64,
+}
+
+impl Reference for Vortex {
+    fn coordinate_name(&self) -> &'static str {
+        "r"
+    }
+
+    fn coordinate(&self, position: &[f64]) -> f64 {
+        radius(position, &self.center)
+    }
+
+    fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
+        let r = self.coordinate(position);
+        if r == 0.0 {
+            return 0.0;
+        }
+        let (dx, dy) = (position[0] - self.center[0], position[1] - self.center[1]);
+        (dx * velocity[1] - dy * velocity[0]) / r
+    }
+
+    fn state(&self, s: f64, _t: f64) -> Primitive {
+        Primitive {
+            rho: self.rho,
+            v: self.vortex.velocity(s),
+            p: self.vortex.pressure(s),
+        }
+    }
+
+    fn analysis(&self, _t: f64) -> (f64, f64) {
+        (0.0, self.analysis_radius)
     }
 }
 

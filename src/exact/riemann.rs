@@ -54,9 +54,12 @@ pub enum RiemannError {
     InvalidGamma { value: f64 },
     #[error("initial discontinuity position must be finite, got {value}")]
     InvalidPosition { value: f64 },
+    #[error("{side} sound speed must be real: c^2 = {c2} at the given density and pressure")]
+    InvalidSoundSpeed { side: Side, c2: f64 },
     #[error(
         "the initial states generate vacuum: velocity jump v_R - v_L = {du} reaches the \
-         pressure positivity limit 2 (c_L + c_R) / (gamma - 1) = {critical}"
+         pressure positivity limit {critical} (the two sides' escape speeds, 2 c / (gamma - 1) \
+         for an ideal gas)"
     )]
     Vacuum { du: f64, critical: f64 },
     #[error("Newton iteration for the star pressure did not converge in {iterations} iterations")]
@@ -155,7 +158,7 @@ impl RiemannProblem {
     }
 }
 
-fn validate(state: &Primitive, side: Side) -> Result<(), RiemannError> {
+pub(crate) fn validate(state: &Primitive, side: Side) -> Result<(), RiemannError> {
     if !(state.rho > 0.0 && state.rho.is_finite()) {
         return Err(RiemannError::InvalidDensity {
             side,
@@ -194,6 +197,15 @@ fn solve_star(left: &Primitive, right: &Primitive, gamma: f64) -> Result<StarReg
     // Pressure positivity condition: beyond this jump the two rarefactions
     // cannot meet and a vacuum opens between them.
     let critical = 2.0 / (gamma - 1.0) * (c_left + c_right);
+    // Cold gas at rest on both sides (critical = 0) has no waves at all.
+    if du == 0.0 && critical == 0.0 {
+        return Ok(StarRegion {
+            p: 0.0,
+            v: left.v,
+            rho_left: left.rho,
+            rho_right: right.rho,
+        });
+    }
     if du >= critical {
         return Err(RiemannError::Vacuum { du, critical });
     }
