@@ -282,9 +282,10 @@ pub struct EosRiemannProblem {
 enum Solver {
     /// One ideal gas on both sides: the closed form.
     OneGas(RiemannProblem),
+    /// The two sides boxed: a side is four times the closed form's size.
     TwoFluids {
-        left: Flank,
-        right: Flank,
+        left: Box<Flank>,
+        right: Box<Flank>,
         star: StarRegion,
     },
 }
@@ -314,8 +315,8 @@ impl EosRiemannProblem {
                 let flank_right = Flank::new(right.0, right.1, Side::Right)?;
                 let star = solve_star(&flank_left, &flank_right)?;
                 Solver::TwoFluids {
-                    left: flank_left,
-                    right: flank_right,
+                    left: Box::new(flank_left),
+                    right: Box::new(flank_right),
                     star,
                 }
             }
