@@ -6,8 +6,9 @@
 mod common;
 
 use blastsph::domain::Domain;
+use blastsph::exact::vortex::GreshoVortex;
 use blastsph::init::{self, Initial};
-use blastsph::scene::{GreshoVortex, Scene, VelocityField};
+use blastsph::scene::{Scene, VelocityField};
 use blastsph::simulation;
 use blastsph::space::Vector;
 use std::path::Path;
@@ -107,25 +108,6 @@ fn radial_inflow_points_to_the_centre_at_the_given_speed() {
     assert_eq!(field.velocity(&[0.1, 0.0]), vec![0.0, 0.0]);
 }
 
-#[test]
-fn the_gresho_profile_is_continuous_and_balanced() {
-    let (v, p) = (GreshoVortex::velocity, GreshoVortex::pressure);
-    for r in [0.2, 0.4] {
-        assert!((v(r - 1e-12) - v(r)).abs() < 1e-10, "v jumps at {r}");
-        assert!(
-            (p(r - 1e-12, 5.0) - p(r, 5.0)).abs() < 1e-10,
-            "p jumps at {r}"
-        );
-    }
-    assert!((p(0.4, 5.0) - (3.0 + 4.0 * 2f64.ln())).abs() < 1e-14);
-    // dp/dr = ρ v_φ²/r with ρ = 1
-    for r in [0.05, 0.15, 0.25, 0.35, 0.45] {
-        let dr = 1e-6;
-        let slope = (p(r + dr, 5.0) - p(r - dr, 5.0)) / (2.0 * dr);
-        assert!((slope - v(r).powi(2) / r).abs() < 1e-6, "r = {r}: {slope}");
-    }
-}
-
 const VORTEX: &str = r#"
 [[regions]]
 lower = [-0.5, -0.5]
@@ -156,10 +138,10 @@ fn the_gresho_vortex_starts_on_its_profile() {
     for i in 0..particles.len() {
         let (x, v) = (particles.x[i], particles.v[i]);
         let r = x.norm();
-        let v_phi = GreshoVortex::velocity(r);
+        let v_phi = GreshoVortex { p_center: 5.0 }.velocity(r);
         assert!((v[0] + v_phi * x[1] / r).abs() < 1e-12);
         assert!((v[1] - v_phi * x[0] / r).abs() < 1e-12);
-        let e = gas_energy(1.0, GreshoVortex::pressure(r, 5.0));
+        let e = gas_energy(1.0, GreshoVortex { p_center: 5.0 }.pressure(r));
         assert!((particles.e[i] - e).abs() < 1e-12 * e);
     }
 }
@@ -175,7 +157,7 @@ fn the_gresho_vortex_stays_in_equilibrium() {
     let n = frame.len() as f64;
     let phi_error = frame
         .iter()
-        .map(|(r, v_phi, _)| (v_phi - GreshoVortex::velocity(*r)).abs())
+        .map(|(r, v_phi, _)| (v_phi - GreshoVortex { p_center: 5.0 }.velocity(*r)).abs())
         .sum::<f64>()
         / n;
     let radial = frame.iter().map(|(_, _, v_r)| v_r.abs()).sum::<f64>() / n;

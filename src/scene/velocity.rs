@@ -2,6 +2,7 @@
 //! centre (Noh's inflow) and the Gresho–Chan vortex, with the pressure that
 //! balances it.
 
+use crate::exact::vortex::GreshoVortex;
 use serde::{Deserialize, Serialize};
 
 /// A region's `velocity` table, e.g.
@@ -18,38 +19,6 @@ pub enum VelocityField {
     /// The Gresho–Chan vortex about `center` (2D only; [`GreshoVortex`]),
     /// counter-clockwise; the region's `p` is the pressure at the centre.
     GreshoVortex { center: Vec<f64> },
-}
-
-/// The Gresho–Chan vortex (Gresho & Chan 1990; Liska & Wendroff 2003;
-/// Springel 2010) at ρ = 1: a steady rotation whose centrifugal force the
-/// pressure gradient balances, dp/dr = ρ v_φ²/r. The standard set-up has
-/// the centre's pressure p_c = 5.
-pub struct GreshoVortex;
-
-impl GreshoVortex {
-    /// The azimuthal speed v_φ at distance r from the centre.
-    pub fn velocity(r: f64) -> f64 {
-        if r < 0.2 {
-            5.0 * r
-        } else if r < 0.4 {
-            2.0 - 5.0 * r
-        } else {
-            0.0
-        }
-    }
-
-    /// The pressure at distance r for the centre's pressure `p_c`
-    /// (continuous at 0.2 and 0.4, where it is p_c + 0.5 and
-    /// p_c − 2 + 4 ln 2).
-    pub fn pressure(r: f64, p_c: f64) -> f64 {
-        if r < 0.2 {
-            p_c + 12.5 * r * r
-        } else if r < 0.4 {
-            p_c + 4.0 - 20.0 * r + 12.5 * r * r + 4.0 * (5.0 * r).ln()
-        } else {
-            p_c - 2.0 + 4.0 * 2f64.ln()
-        }
-    }
 }
 
 impl VelocityField {
@@ -69,7 +38,8 @@ impl VelocityField {
         match self {
             VelocityField::Radial { speed, .. } => offset.iter().map(|d| speed * d / r).collect(),
             VelocityField::GreshoVortex { .. } => {
-                let v = GreshoVortex::velocity(r) / r;
+                // the velocity profile does not depend on the centre's pressure
+                let v = GreshoVortex { p_center: 0.0 }.velocity(r) / r;
                 vec![-v * offset[1], v * offset[0]]
             }
         }
@@ -81,7 +51,7 @@ impl VelocityField {
         match self {
             VelocityField::Radial { .. } => p,
             VelocityField::GreshoVortex { center } => {
-                GreshoVortex::pressure(super::distance(x, center), p)
+                GreshoVortex { p_center: p }.pressure(super::distance(x, center))
             }
         }
     }
