@@ -127,18 +127,15 @@ fn lay_out_and_step(scene: &Scene, file: &Path) {
         return;
     }
     let materials = scene.materials();
+    // a valid scene lays out particles, or says why it cannot (an empty region)
     let count = match scene.dim {
-        1 => init::initial_particles::<1>(&scene, &materials)
-            .particles
-            .len(),
-        2 => init::initial_particles::<2>(&scene, &materials)
-            .particles
-            .len(),
-        _ => init::initial_particles::<3>(&scene, &materials)
-            .particles
-            .len(),
+        1 => init::initial_particles::<1>(&scene, &materials).map(|i| i.particles.len()),
+        2 => init::initial_particles::<2>(&scene, &materials).map(|i| i.particles.len()),
+        _ => init::initial_particles::<3>(&scene, &materials).map(|i| i.particles.len()),
     };
-    assert!(count > 0, "a valid scene lays out particles");
+    if let Ok(count) = count {
+        assert!(count > 0, "a valid scene lays out particles");
+    }
     // an error (the step limit, a breakdown) is a fine outcome; a panic is not
     let _ = simulation::with_threads(Some(1), || simulation::run(&scene, |_, _| {}));
 }

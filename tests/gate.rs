@@ -79,3 +79,33 @@ fn hard_toro3() {
 fn hard_woodward_colella() {
     gate("hard/woodward_colella");
 }
+
+#[test]
+fn hard_noh1d() {
+    gate("hard/noh1d");
+}
+
+#[test]
+fn hard_noh2d() {
+    gate("hard/noh2d");
+}
+
+#[test]
+fn hard_gresho() {
+    gate("hard/gresho");
+}
+
+#[test]
+fn hard_leblanc() {
+    gate("hard/leblanc");
+}
+
+#[test]
+fn hard_products_air() {
+    gate("hard/products_air");
+}
+
+#[test]
+fn hard_sedov_cold() {
+    gate("hard/sedov_cold");
+}

@@ -474,3 +474,45 @@ max_energy_error = 1e-3
     let outcome = sweep(&study, &dir.path().join("out"));
     assert!(matches!(outcome.gate(), GateVerdict::Fails(_)));
 }
+
+/// A case that stops is kept and reported as such, never hidden: the sweep
+/// goes on, the gate fails naming the stop, the report's Hard cases table
+/// lists it with the solver's diagnostic, and a rerun reuses it.
+#[test]
+fn a_case_that_stops_is_reported_and_fails_the_gate() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene =
+        common::scene_text("sod.toml").replace("courant = 0.3", "courant = 0.3\nmax_steps = 5");
+    std::fs::write(dir.path().join("sod.toml"), scene).unwrap();
+    let path = dir.path().join("stops.study.toml");
+    let text = format!(
+        "name = \"stops\"\ntitle = \"stops\"\nscene = \"sod.toml\"\nhard_case = true\n{GOOD}"
+    );
+    std::fs::write(&path, text).unwrap();
+    let study = Study::load(&path).unwrap();
+    let out = dir.path().join("out");
+    let outcome = sweep(&study, &out);
+    assert_eq!(outcome.cases.len(), 2);
+    for case in &outcome.cases {
+        let s = &case.summary;
+        let reason = s.stopped.as_deref().unwrap_or_default();
+        assert!(reason.contains("time_step.max_steps"), "{reason:?}");
+        assert_eq!(s.steps, 5);
+        assert!(s.time < 0.2 && s.l1.is_none());
+    }
+    let failures = outcome.gate_failures();
+    assert!(
+        failures
+            .iter()
+            .any(|f| f.contains("N=100: stopped: step 5")),
+        "{failures:?}"
+    );
+    let report = markdown::report(std::slice::from_ref(&outcome), "test");
+    assert!(report.contains("# Hard cases"), "{report}");
+    assert!(
+        report.contains("| stops | cubic | 200 | stopped: step 5"),
+        "{report}"
+    );
+    let again = sweep(&study, &out);
+    assert_eq!(again.cases, outcome.cases, "the stopped cases are reused");
+}
