@@ -4,7 +4,6 @@
 // Validation writes `!(x > 0.0)` on purpose: NaN must fail the check too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod case_store;
 pub mod density;
 pub mod domain;
 pub mod effects;

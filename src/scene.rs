@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 mod shape;
 mod velocity;
 pub use shape::Shape;
-pub use velocity::VelocityField;
+pub use velocity::{GreshoVortex, VelocityField};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {

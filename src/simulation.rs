@@ -1,13 +1,16 @@
 //! One run of a scene: build the particles, step the solver through the
 //! output times, measure the result against the scene's exact solution.
 
+pub mod case_store;
+mod refined;
+
 use crate::domain::Domain;
 use crate::effects::{Context, Effect};
 use crate::exact::{self, ExactError, Reference};
 use crate::init::{self, InitError};
 use crate::kernel::Kernel;
 use crate::metrics::{self, L1Errors};
-use crate::scene::Scene;
+use crate::scene::{ExactSpec, Scene};
 use crate::snapshot::Snapshot;
 use crate::solver::{Breakdown, PhaseTimings, Solver, SolverConfig};
 use crate::space::Vector;
@@ -195,7 +198,7 @@ fn run_in<const D: usize>(
     scene: &Scene,
     mut progress: impl FnMut(f64, u64),
 ) -> Result<RunOutcome, RunError> {
-    let reference = exact::for_scene(scene).map_err(|reason| RunError::Exact {
+    let reference = reference_for(scene).map_err(|reason| RunError::Exact {
         scene: scene.name.clone(),
         reason,
     })?;
@@ -253,6 +256,21 @@ fn non_finite_measure(summary: &Summary) -> Option<(String, f64)> {
         .chain(l1.y.map(|y| ("l1_y", y)))
         .find(|(_, value)| !value.is_finite())
         .map(|(name, value)| (name.to_string(), value))
+}
+
+/// The reference the scene names, if any: a refined run of the scene
+/// (made here, by the harness that runs scenes), else the exact solution.
+pub fn reference_for(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError> {
+    match &scene.exact {
+        Some(ExactSpec::Refined {
+            particles,
+            analysis_lower,
+            analysis_upper,
+        }) => refined::RefinedRun::new(scene, *particles, *analysis_lower, *analysis_upper)
+            .map(|run| Some(Box::new(run) as Box<dyn Reference>))
+            .map_err(ExactError::Refined),
+        _ => exact::for_scene(scene),
+    }
 }
 
 /// The conserved totals at the start of a run.

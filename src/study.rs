@@ -6,13 +6,13 @@
 //! time. Finished cases are kept on disk and reused, so an interrupted
 //! sweep resumes where it stopped.
 
-use crate::case_store;
 use crate::exact::reference::Level;
-use crate::exact::{self, ExactError, Reference};
+use crate::exact::{ExactError, Reference};
 use crate::io::{self, WriteError};
 use crate::metrics::{fit_power_law, FitError, L1Errors, PowerLawFit};
 use crate::output::SnapshotError;
 use crate::scene::{check_name, Scene, SceneError};
+use crate::simulation::case_store;
 use crate::simulation::{self, RunError, Summary, ThreadsError};
 use crate::snapshot::Snapshot;
 use crate::solver::PhaseTimings;
@@ -784,7 +784,7 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
         // a reactor's state is uniform: there is no profile to show
         Axis::Tolerance => Vec::new(),
         Axis::Particles => {
-            let reference = exact::for_scene(reference_scene)
+            let reference = simulation::reference_for(reference_scene)
                 .map_err(|reason| StudyError::Exact {
                     scene: reference_scene.name.clone(),
                     reason,

@@ -28,7 +28,17 @@ const LAYERS: [(&str, &[&str]); 4] = [
     ),
     ("input", &["scene", "init"]),
     ("analysis", &["exact", "metrics"]),
-    ("harness", &["simulation", "study", "report", "output"]),
+    (
+        "harness",
+        &[
+            "simulation",
+            "refined",
+            "case_store",
+            "study",
+            "report",
+            "output",
+        ],
+    ),
 ];
 
 #[test]

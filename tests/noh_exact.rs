@@ -162,7 +162,7 @@ fn a_noh_scene_measures_the_exact_state_as_exact() {
     let scene = scene(
         2,
         gamma,
-        "rho = 1.0\np = 0.0",
+        "rho = 1.0\np = 0.0\nvelocity = { kind = \"radial\", speed = -1.0, center = [0.0, 0.0] }",
         "kind = \"noh\"\ncenter = [0.0, 0.0]\nanalysis_radius = 1.5\ncore_radius = 0.5",
     )
     .unwrap();
@@ -190,15 +190,20 @@ fn a_noh_scene_measures_the_exact_state_as_exact() {
 fn noh_and_vortex_scenes_are_validated() {
     let noh = |region: &str, exact: &str| scene(2, 1.4, region, exact).err();
     let bad_center = noh(
-        "rho = 1.0\np = 0.0",
+        "rho = 1.0\np = 0.0\nvelocity = { kind = \"radial\", speed = -1.0, center = [0.0, 0.0] }",
         "kind = \"noh\"\ncenter = [3.0, 0.0]\nanalysis_radius = 1.5\ncore_radius = 0.5",
     );
     assert!(bad_center.unwrap().contains("exact.center"));
     let bad_core = noh(
-        "rho = 1.0\np = 0.0",
+        "rho = 1.0\np = 0.0\nvelocity = { kind = \"radial\", speed = -1.0, center = [0.0, 0.0] }",
         "kind = \"noh\"\ncenter = [0.0, 0.0]\nanalysis_radius = 1.5\ncore_radius = 2.0",
     );
     assert!(bad_core.unwrap().contains("exact.core_radius"));
+    let at_rest = noh(
+        "rho = 1.0\np = 0.0",
+        "kind = \"noh\"\ncenter = [0.0, 0.0]\nanalysis_radius = 1.5\ncore_radius = 0.5",
+    );
+    assert!(at_rest.unwrap().contains("regions[0].velocity"));
     let vortex_3d = scene(
         3,
         1.4,
@@ -226,7 +231,7 @@ fn a_vortex_scene_measures_the_azimuthal_velocity() {
     )
     .unwrap();
     let reference = exact::for_scene(&scene).unwrap().unwrap();
-    let vortex = exact::vortex::GreshoVortex { p_center: 5.0 };
+    let vortex = blastsph::scene::GreshoVortex { p_center: 5.0 };
     let snapshot = lattice(1.0, 0.01, gamma, |x| {
         let r = x[0].hypot(x[1]);
         let v = vortex.velocity(r);
@@ -243,7 +248,7 @@ fn a_vortex_scene_measures_the_azimuthal_velocity() {
 
 #[test]
 fn gresho_profile_is_continuous_and_balanced() {
-    let vortex = exact::vortex::GreshoVortex { p_center: 5.0 };
+    let vortex = blastsph::scene::GreshoVortex { p_center: 5.0 };
     // continuous at the ring's edges r = 0.2 and 0.4
     for r in [0.2, 0.4] {
         let below = r * (1.0 - 1e-12);

@@ -6,8 +6,8 @@
 mod common;
 
 use blastsph::domain::Domain;
-use blastsph::exact::vortex::GreshoVortex;
 use blastsph::init::{self, Initial};
+use blastsph::scene::GreshoVortex;
 use blastsph::scene::{Scene, VelocityField};
 use blastsph::simulation;
 use blastsph::space::Vector;

@@ -4,16 +4,14 @@ pub mod cj;
 pub mod noh;
 pub mod reactor;
 pub mod reference;
-pub mod refined;
 pub mod riemann;
 pub mod riemann_eos;
 pub mod sedov;
-pub mod vortex;
 pub mod znd;
 
 use crate::effects::{Context, EffectSpec};
 use crate::materials::Eos;
-use crate::scene::{ExactSpec, Region, Scene};
+use crate::scene::{ExactSpec, GreshoVortex, Region, Scene};
 pub use reference::{
     Detonation, NohImplosion, Reference, SedovBlast, ShockTube, Vortex, ZndDetonation,
 };
@@ -134,7 +132,7 @@ pub fn for_scene(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError
             let gamma = gamma("vortex", region)?;
             let p_center = (gamma - 1.0) * region.rho * region.energy(&materials);
             Ok(Some(Box::new(Vortex {
-                vortex: vortex::GreshoVortex { p_center },
+                vortex: GreshoVortex { p_center },
                 rho: region.rho,
                 center: center.clone(),
                 analysis_radius: *analysis_radius,
@@ -188,15 +186,11 @@ pub fn for_scene(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError
                 product.to_string(),
             ))))
         }
-        ExactSpec::Refined {
-            particles,
-            analysis_lower,
-            analysis_upper,
-        } => {
-            let run = refined::RefinedRun::new(scene, *particles, *analysis_lower, *analysis_upper)
-                .map_err(ExactError::Refined)?;
-            Ok(Some(Box::new(run)))
-        }
+        // it runs the scene: the harness makes it (`simulation::reference_for`)
+        ExactSpec::Refined { .. } => Err(unsuited(
+            "refined",
+            "a run of the scene, which `simulation::reference_for` makes",
+        )),
         ExactSpec::Reactor { reference } => {
             let reactor = reactor::Reactor::new(scene, *reference).ok_or_else(|| {
                 unsuited("reactor", "kinetics with a closed form or the integrator")

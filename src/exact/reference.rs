@@ -6,8 +6,8 @@ use super::noh::NohSolution;
 use super::riemann::Primitive;
 use super::riemann_eos::EosRiemannProblem;
 use super::sedov::SedovSolution;
-use super::vortex::GreshoVortex;
 use super::znd::ZndSolution;
+use crate::scene::GreshoVortex;
 use crate::snapshot::Snapshot;
 
 /// A constant drawn across a profile panel.
@@ -46,17 +46,32 @@ pub fn weighted_l1(snapshot: &Snapshot, reference: &dyn Reference) -> [f64; 3] {
 /// An exact solution as the error norms and the profile plots see it: a
 /// function of one profile coordinate (x in 1D, the radius otherwise).
 pub trait Reference: Sync {
-    /// "x" or "r"; by default the 1D coordinate x.
+    /// The centre of a solution of the radius (a blast, an implosion); none
+    /// for a profile along x.
+    fn center(&self) -> Option<&[f64]> {
+        None
+    }
+    /// "r" about a centre, else "x".
     fn coordinate_name(&self) -> &'static str {
-        "x"
+        match self.center() {
+            Some(_) => "r",
+            None => "x",
+        }
     }
-    /// The profile coordinate of a position.
+    /// The profile coordinate of a position: its distance from the centre, or x.
     fn coordinate(&self, position: &[f64]) -> f64 {
-        position[0]
+        match self.center() {
+            Some(center) => radius(position, center),
+            None => position[0],
+        }
     }
-    /// The velocity component the solution describes (along x, or radial).
-    fn flow_velocity(&self, _position: &[f64], velocity: &[f64]) -> f64 {
-        velocity[0]
+    /// The velocity component the solution describes: radial about the
+    /// centre, or along x.
+    fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
+        match self.center() {
+            Some(center) => radial_velocity(position, center, velocity),
+            None => velocity[0],
+        }
     }
     /// ρ, flow velocity and p at coordinate `s` and time `t`.
     fn state(&self, s: f64, t: f64) -> Primitive;
@@ -231,16 +246,8 @@ impl SedovBlast {
 }
 
 impl Reference for SedovBlast {
-    fn coordinate_name(&self) -> &'static str {
-        "r"
-    }
-
-    fn coordinate(&self, position: &[f64]) -> f64 {
-        radius(position, &self.center)
-    }
-
-    fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
-        radial_velocity(position, &self.center, velocity)
+    fn center(&self) -> Option<&[f64]> {
+        Some(&self.center)
     }
 
     fn state(&self, s: f64, t: f64) -> Primitive {
@@ -312,16 +319,8 @@ impl NohImplosion {
 }
 
 impl Reference for NohImplosion {
-    fn coordinate_name(&self) -> &'static str {
-        "r"
-    }
-
-    fn coordinate(&self, position: &[f64]) -> f64 {
-        radius(position, &self.center)
-    }
-
-    fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
-        radial_velocity(position, &self.center, velocity)
+    fn center(&self) -> Option<&[f64]> {
+        Some(&self.center)
     }
 
     fn state(&self, s: f64, t: f64) -> Primitive {
@@ -378,14 +377,11 @@ pub struct Vortex {
 }
 
 impl Reference for Vortex {
-    fn coordinate_name(&self) -> &'static str {
-        "r"
+    fn center(&self) -> Option<&[f64]> {
+        Some(&self.center)
     }
 
-    fn coordinate(&self, position: &[f64]) -> f64 {
-        radius(position, &self.center)
-    }
-
+    /// The azimuthal component, counter-clockwise.
     fn flow_velocity(&self, position: &[f64], velocity: &[f64]) -> f64 {
         let r = self.coordinate(position);
         if r == 0.0 {

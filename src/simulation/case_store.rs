@@ -3,10 +3,10 @@
 //! run is reused only for the scene that made it, run by this code
 //! (`CODE_HASH`). Sweeps keep their cases this way, refined references theirs.
 
+use super::{RunOutcome, Summary, CODE_HASH};
 use crate::io;
 use crate::output::{self, SnapshotError};
 use crate::scene::Scene;
-use crate::simulation::{RunOutcome, Summary, CODE_HASH};
 use crate::snapshot::Snapshot;
 use std::path::{Path, PathBuf};
 

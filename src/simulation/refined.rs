@@ -2,13 +2,12 @@
 //! particles, for self-convergence. The refined run is made by the code
 //! the first time a scene asks for it and kept under `reports/references/`
 //! (by its scene hash, reused only while the code that ran it is the same),
-//! so a sweep pays for it once.
+//! so a sweep pays for it once. It runs the solver, so it belongs to the
+//! harness: `reference_for` makes it, `exact` the others.
 
-use super::reference::Reference;
-use super::riemann::Primitive;
-use crate::case_store;
+use super::case_store;
+use crate::exact::{Primitive, Reference};
 use crate::scene::Scene;
-use crate::simulation;
 use crate::snapshot::Snapshot;
 use std::path::Path;
 
@@ -104,7 +103,7 @@ fn cached_or_run(scene: &Scene, folder: &Path) -> Result<Vec<Snapshot>, String> 
     if let Some(kept) = case_store::read(folder, scene) {
         return Ok(kept.snapshots);
     }
-    let outcome = simulation::run(scene, |_, _| {}).map_err(|e| {
+    let outcome = super::run(scene, |_, _| {}).map_err(|e| {
         format!(
             "the refined run at {} particles: {e}",
             scene.particles.count
