@@ -255,10 +255,10 @@ pub fn report(outcomes: &[StudyOutcome], revision: &str) -> String {
 fn hard_cases_section(page: &mut String, outcomes: &[&StudyOutcome]) {
     let _ = writeln!(
         page,
-        "# Hard cases
-
-Scenes chosen to break a solver (`studies/hard/`). A case that stops is listed          with the solver's diagnostic, never left out. Momentum error: |ΔP − J_wall| / Σ m|v|, the          momentum not accounted for by the walls' impulse J_wall (listed beside it); angular momentum          likewise about the domain's centre, net of the walls' torque.
-"
+        "# Hard cases\n\nScenes chosen to break a solver (`studies/hard/`). A case that stops is \
+         listed with the solver's diagnostic, never left out. Momentum error: |ΔP − J_wall| / Σ m|v|, \
+         the momentum not accounted for by the walls' impulse J_wall (listed beside it); angular \
+         momentum likewise about the domain's centre, net of the walls' torque.\n"
     );
     let _ = writeln!(
         page,
@@ -275,7 +275,7 @@ Scenes chosen to break a solver (`studies/hard/`). A case that stops is listed  
             let impulse = s
                 .wall_impulse
                 .iter()
-                .map(|j| significant(*j, 3))
+                .map(|j| format!("{j:.2e}"))
                 .collect::<Vec<_>>()
                 .join(", ");
             let _ = writeln!(
