@@ -300,7 +300,7 @@ impl Summary {
         solver: &Solver<D>,
         start: &Invariants<D>,
         spacing: f64,
-        warnings: Vec<String>,
+        mut warnings: Vec<String>,
         reference: Option<&dyn Reference>,
         snapshots: &[Snapshot],
     ) -> Self {
@@ -331,7 +331,6 @@ impl Summary {
             .unwrap_or_default()
             .into_iter()
             .partition(|(_, value)| value.is_finite());
-        let mut warnings = warnings;
         warnings.extend(undefined.iter().map(|(name, value)| {
             format!("figure {name} is undefined (the particles give {value}): left out")
         }));

@@ -333,7 +333,7 @@ impl ExactSpec {
                     return Err((
                         "exact.particles".into(),
                         format!(
-                            "the refined run needs more particles than the scene's {} (got {particles})",
+                            "the refined run needs at least twice the scene's {} particles (got {particles})",
                             scene.particles.count
                         ),
                     ));
