@@ -4,6 +4,8 @@ mod common;
 
 use blastsph::domain::Boundary;
 use blastsph::effects::conduction::ConductionSpec;
+use blastsph::effects::conduction_switch::ConductionSwitchSpec;
+use blastsph::effects::viscosity_switch::ViscositySwitchSpec;
 use blastsph::output::snapshot_csv;
 use blastsph::particles::Particles;
 use blastsph::scene::Scene;
@@ -117,9 +119,22 @@ fn output_without_timings(outcome: &RunOutcome) -> (serde_json::Value, Vec<Vec<u
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let particles = 4096;
-    // the 2D periodic box, uniform gas in motion: 64 x 64 particles
+    // the 2D periodic box, uniform gas in motion: 64 x 64 particles, with
+    // both dissipation switches (their coefficients are per particle too)
     let mut perturbed = common::scene("bench_box2d.toml", particles);
     perturbed.end_time = 0.1;
+    perturbed.effects.viscosity.as_mut().unwrap().switch =
+        Some(ViscositySwitchSpec::CullenDehnen {
+            alpha_min: 0.0,
+            decay: 0.05,
+        });
+    perturbed.effects.conduction = Some(ConductionSpec {
+        alpha: 1.0,
+        switch: Some(ConductionSwitchSpec {
+            alpha_min: 0.0,
+            decay: 0.1,
+        }),
+    });
     // Sod's tube in 1D, between walls (their mirror particles included)
     let mut sod = common::scene("sod.toml", particles);
     sod.end_time = 0.01;
@@ -173,7 +188,10 @@ fn an_effect_the_scene_omits_is_neither_allocated_nor_run() {
     );
 
     let mut conducting = plain.clone();
-    conducting.effects.conduction = Some(ConductionSpec { alpha: 1.0 });
+    conducting.effects.conduction = Some(ConductionSpec {
+        alpha: 1.0,
+        switch: None,
+    });
     conducting.effects.viscosity = None;
     conducting.effects.adaptive_h = None;
     let outcome = run(&conducting);

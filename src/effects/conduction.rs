@@ -1,8 +1,11 @@
 //! Artificial conductivity (Price 2008, J. Comput. Phys. 227, 10040):
 //! du_i/dt += Σ_j m_j α_u v_u (u_i − u_j) F̄_ij / ρ̄_ij, with the signal speed
 //! v_u = sqrt(|p_i − p_j| / ρ̄_ij) and F̄_ij = ½ (∂W/∂r(h_i) + ∂W/∂r(h_j)) < 0,
-//! so heat flows from hot to cold and the total energy is unchanged.
+//! so heat flows from hot to cold and the total energy is unchanged. With a
+//! `switch` (`conduction_switch`) α_u is a coefficient per particle that
+//! `alpha` bounds.
 
+use super::conduction_switch::{ConductionSwitch, ConductionSwitchSpec};
 use super::{Context, Effect, EffectSpec, Pair, PairForce};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
@@ -12,6 +15,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct ConductionSpec {
     pub alpha: f64,
+    /// A time-dependent α_u per particle instead of one α_u; absent: α_u everywhere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub switch: Option<ConductionSwitchSpec>,
 }
 
 impl EffectSpec for ConductionSpec {
@@ -24,12 +30,15 @@ impl EffectSpec for ConductionSpec {
                 format!("must be non-negative and finite (got {})", self.alpha),
             ));
         }
-        Ok(())
+        self.switch
+            .as_ref()
+            .map_or(Ok(()), |switch| switch.validate(self.alpha))
     }
 
     fn build(&self, _context: &Context) -> Conduction {
         Conduction {
             alpha: self.alpha,
+            switch: self.switch.map(|switch| switch.build(self.alpha)),
             rate: Vec::new(),
             pairs: 0,
         }
@@ -39,6 +48,7 @@ impl EffectSpec for ConductionSpec {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Conduction {
     pub alpha: f64,
+    switch: Option<ConductionSwitch>,
     /// Each particle's conduction heating rate (output `du_conduction`).
     rate: Vec<f64>,
     pairs: u64,
@@ -49,13 +59,15 @@ pub struct Conduction {
 pub struct ConductionSum {
     rate: f64,
     pairs: u64,
+    /// What the switch measures.
+    laplacian: f64,
 }
 
 impl Conduction {
-    /// The pair's contribution to du_i/dt per unit m_j.
+    /// The pair's contribution to du_i/dt per unit m_j, with coefficient `alpha`.
     #[inline]
     pub fn pair_rate(
-        &self,
+        alpha: f64,
         e_i: f64,
         e_j: f64,
         p_i: f64,
@@ -64,7 +76,7 @@ impl Conduction {
         f_mean: f64,
     ) -> f64 {
         let signal = ((p_i - p_j).abs() / rho_mean).sqrt();
-        self.alpha * signal * (e_i - e_j) * f_mean / rho_mean
+        alpha * signal * (e_i - e_j) * f_mean / rho_mean
     }
 }
 
@@ -73,21 +85,27 @@ impl Effect for Conduction {
 
     fn start<const D: usize>(&mut self, particles: &Particles<D>) {
         self.rate = vec![0.0; particles.len()];
+        self.switch.start(particles);
+    }
+
+    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
+        self.switch.before_density(t, particles);
     }
 
     #[inline]
-    fn pair<const D: usize>(
-        &self,
-        pair: &Pair<D>,
-        _force: &mut PairForce,
-        sum: &mut ConductionSum,
-    ) {
+    fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut ConductionSum) {
         let p = pair.particles;
         let (i, j) = (pair.i, pair.j);
         let f_mean = 0.5 * (pair.f_i + pair.f_j);
         let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
-        sum.rate += p.m[j] * self.pair_rate(p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
+        let alpha = self
+            .switch
+            .as_ref()
+            .map_or(self.alpha, |switch| switch.pair_alpha(pair));
+        sum.rate +=
+            p.m[j] * Self::pair_rate(alpha, p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
         sum.pairs += 1;
+        self.switch.pair(pair, force, &mut sum.laplacian);
     }
 
     #[inline]
@@ -103,10 +121,12 @@ impl Effect for Conduction {
     fn record_pairs(&mut self, i: usize, sum: ConductionSum) {
         self.rate[i] = sum.rate;
         self.pairs += sum.pairs;
+        self.switch.record_pairs(i, sum.laplacian);
     }
 
     fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
         out.push(("du_conduction".into(), self.rate.clone()));
+        self.switch.fields(out);
     }
 
     fn counters(&self, out: &mut Vec<(&'static str, u64)>) {

@@ -15,13 +15,18 @@
 mod registry;
 pub mod burn;
 pub mod conduction;
+pub mod conduction_switch;
 pub mod kinetics;
 pub mod smoothing;
+pub mod switch;
 pub mod viscosity;
+pub mod viscosity_switch;
 
 use crate::density::DensityState;
+use crate::kernel::KernelAt;
 use crate::materials::{Eos, MaterialState, Materials};
 use crate::particles::Particles;
+use crate::space::Vector;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -110,6 +115,10 @@ pub struct Pair<'a, const D: usize> {
     pub c_i: f64,
     pub rho_i: f64,
     pub r: f64,
+    /// r̂_ij = (x_i − x_j)/r.
+    pub unit: Vector<D>,
+    /// The kernel at h_i.
+    pub kernel_i: &'a KernelAt<D>,
     /// w = (v_i − v_j)·r̂_ij, negative when the pair approaches.
     pub w: f64,
     /// ∂W/∂r at h_i and at h_j.

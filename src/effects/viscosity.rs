@@ -2,9 +2,12 @@
 //! of Price (2012, J. Comput. Phys. 231, 759):
 //! Π_ij = −½ α v_sig w_ij / ρ̄_ij for approaching pairs (w_ij = v_ij·r̂_ij < 0),
 //! with v_sig = c_i + c_j − β w_ij and ρ̄_ij = (ρ_i + ρ_j)/2. With the factor ½,
-//! α = 1 and β = 2 are the usual values; scenes state both.
+//! α = 1 and β = 2 are the usual values; scenes state both. With a `switch`
+//! (`viscosity_switch`) α is a coefficient per particle that `alpha` bounds.
 
+use super::viscosity_switch::{FlowSum, ViscositySwitch, ViscositySwitchSpec};
 use super::{Context, Effect, EffectSpec, Pair, PairForce};
+use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// `[effects.viscosity]`.
@@ -13,6 +16,9 @@ use serde::{Deserialize, Serialize};
 pub struct ViscositySpec {
     pub alpha: f64,
     pub beta: f64,
+    /// A time-dependent α_i instead of one α; absent: α everywhere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub switch: Option<ViscositySwitchSpec>,
 }
 
 impl EffectSpec for ViscositySpec {
@@ -27,13 +33,16 @@ impl EffectSpec for ViscositySpec {
                 ));
             }
         }
-        Ok(())
+        self.switch
+            .as_ref()
+            .map_or(Ok(()), |switch| switch.validate(self.alpha))
     }
 
     fn build(&self, _context: &Context) -> Viscosity {
         Viscosity {
             alpha: self.alpha,
             beta: self.beta,
+            switch: self.switch.map(|switch| switch.build(self.alpha)),
             approaching_pairs: 0,
         }
     }
@@ -43,15 +52,17 @@ impl EffectSpec for ViscositySpec {
 pub struct Viscosity {
     pub alpha: f64,
     pub beta: f64,
+    switch: Option<ViscositySwitch>,
     approaching_pairs: u64,
 }
 
 impl Viscosity {
-    /// Π_ij for a pair approaching at w < 0 (callers skip receding pairs).
+    /// Π_ij with coefficient `alpha` for a pair approaching at w < 0
+    /// (callers skip receding pairs).
     #[inline]
-    pub fn pi(&self, w: f64, c_i: f64, c_j: f64, rho_mean: f64) -> f64 {
+    pub fn pi(&self, alpha: f64, w: f64, c_i: f64, c_j: f64, rho_mean: f64) -> f64 {
         let signal = c_i + c_j - self.beta * w;
-        -0.5 * self.alpha * signal * w / rho_mean
+        -0.5 * alpha * signal * w / rho_mean
     }
 
     /// The pair's signal speed for the Courant condition.
@@ -62,25 +73,43 @@ impl Viscosity {
 }
 
 impl Effect for Viscosity {
-    /// Approaching pairs.
-    type PairSum = u64;
+    /// Approaching pairs, and what the switch measures.
+    type PairSum = (u64, FlowSum);
+
+    fn start<const D: usize>(&mut self, particles: &Particles<D>) {
+        self.switch.start(particles);
+    }
+
+    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
+        self.switch.before_density(t, particles);
+    }
 
     #[inline]
-    fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut u64) {
+    fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut Self::PairSum) {
         let p = pair.particles;
         let (c_i, c_j) = (pair.c_i, p.c[pair.j]);
         force.signal = self.signal_speed(pair.w, c_i, c_j);
         if pair.w < 0.0 {
-            let pi = self.pi(pair.w, c_i, c_j, 0.5 * (pair.rho_i + p.rho[pair.j]));
+            let alpha = self
+                .switch
+                .as_ref()
+                .map_or(self.alpha, |switch| switch.pair_alpha(pair));
+            let pi = self.pi(alpha, pair.w, c_i, c_j, 0.5 * (pair.rho_i + p.rho[pair.j]));
             let viscous = pi * 0.5 * (pair.f_i + pair.f_j);
             force.push += viscous;
             force.heat += 0.5 * viscous;
-            *sum += 1;
+            sum.0 += 1;
         }
+        self.switch.pair(pair, force, &mut sum.1);
     }
 
-    fn record_pairs(&mut self, _i: usize, sum: u64) {
-        self.approaching_pairs += sum;
+    fn record_pairs(&mut self, i: usize, sum: Self::PairSum) {
+        self.approaching_pairs += sum.0;
+        self.switch.record_pairs(i, sum.1);
+    }
+
+    fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
+        self.switch.fields(out);
     }
 
     fn counters(&self, out: &mut Vec<(&'static str, u64)>) {

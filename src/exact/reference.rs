@@ -264,9 +264,12 @@ impl Reference for SedovBlast {
         let (peak, shock) = self.particle_shock(last);
         let (rho2, _, _) = self.solution.post_shock(last.time);
         let exact = self.solution.shock_radius(last.time);
+        let densest = last.rho.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         vec![
             ("peak_rho".into(), peak),
             ("peak_rho_ratio".into(), peak / rho2),
+            // a single particle's, against the strong-shock limit: an overshoot is ringing
+            ("max_particle_rho_ratio".into(), densest / rho2),
             ("shock_radius".into(), shock),
             ("shock_radius_exact".into(), exact),
             ("shock_radius_ratio".into(), shock / exact),

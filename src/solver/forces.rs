@@ -66,6 +66,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         c_i,
                         rho_i,
                         r,
+                        unit,
+                        kernel_i: &kernel_i,
                         w,
                         f_i,
                         f_j,

@@ -1,0 +1,102 @@
+//! The conduction's switch (Price 2008, J. Comput. Phys. 227, 10040, §4):
+//! a coefficient α_u per particle that rises where the energy has a kink and
+//! decays elsewhere, so that contact discontinuities are smoothed while a
+//! smooth flow keeps its energy. In the bounded form of the viscosity's
+//! Morris–Monaghan switch: dα_u/dt = −(α_u − α_min)/τ + S (α_max − α_u),
+//! S = h |∇²u| / √u, τ = h/(σ c), σ = `decay` (0.1 by default), with the
+//! Brookshaw (1985) estimate ∇²u_i = 2 Σ_j (m_j/ρ_j)(u_i − u_j) (∂W/∂r)(h_i) / r.
+//! The pair uses ᾱ_ij = ½ (α_i + α_j), which keeps the heat exchanged by
+//! each pair equal and opposite.
+
+use super::switch::{relax, Bounds, Coefficients};
+use super::{Effect, Pair, PairForce};
+use crate::particles::Particles;
+use serde::{Deserialize, Serialize};
+
+/// `[effects.conduction] switch = { alpha_min = ..., decay = ... }`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConductionSwitchSpec {
+    pub alpha_min: f64,
+    #[serde(default = "default_decay")]
+    pub decay: f64,
+}
+
+fn default_decay() -> f64 {
+    0.1
+}
+
+impl ConductionSwitchSpec {
+    pub fn validate(&self, alpha: f64) -> Result<(), (String, String)> {
+        super::switch::validate(self.alpha_min, alpha, self.decay)
+    }
+
+    /// The switch between `alpha_min` and the conduction's `alpha`.
+    pub fn build(&self, alpha: f64) -> ConductionSwitch {
+        ConductionSwitch {
+            bounds: Bounds {
+                min: self.alpha_min,
+                max: alpha,
+            },
+            decay: self.decay,
+            coefficients: Coefficients::default(),
+            laplacian: Vec::new(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConductionSwitch {
+    bounds: Bounds,
+    decay: f64,
+    coefficients: Coefficients,
+    /// ∇²u of each particle at the latest force pass.
+    laplacian: Vec<f64>,
+}
+
+impl ConductionSwitch {
+    /// ᾱ_ij of a pair.
+    #[inline]
+    pub fn pair_alpha<const D: usize>(&self, pair: &Pair<D>) -> f64 {
+        self.coefficients.pair_mean(pair.i, pair.source_j())
+    }
+}
+
+impl Effect for ConductionSwitch {
+    /// ∇²u.
+    type PairSum = f64;
+
+    fn start<const D: usize>(&mut self, particles: &Particles<D>) {
+        self.coefficients = Coefficients::new(particles.len(), self.bounds);
+        self.laplacian = vec![0.0; particles.len()];
+    }
+
+    /// Advances every α_u over the time since the last force pass, with the ∇²u it measured.
+    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
+        let Some(dt) = self.coefficients.tick(t) else {
+            return;
+        };
+        let p = particles;
+        let (bounds, decay, laplacian) = (self.bounds, self.decay, &self.laplacian);
+        self.coefficients.update(|i, alpha| {
+            let source = p.h[i] * laplacian[i].abs() / p.e[i].max(0.0).sqrt();
+            let source = if source.is_nan() { 0.0 } else { source };
+            relax(alpha, dt, decay * p.c[i] / p.h[i], source, bounds)
+        });
+    }
+
+    #[inline]
+    fn pair<const D: usize>(&self, pair: &Pair<D>, _force: &mut PairForce, sum: &mut f64) {
+        let p = pair.particles;
+        let j = pair.j;
+        *sum += 2.0 * p.m[j] / p.rho[j] * (p.e[pair.i] - p.e[j]) * pair.f_i / pair.r;
+    }
+
+    fn record_pairs(&mut self, i: usize, sum: f64) {
+        self.laplacian[i] = sum;
+    }
+
+    fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
+        out.push(("alpha_conduction".into(), self.coefficients.alpha.clone()));
+    }
+}

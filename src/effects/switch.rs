@@ -1,0 +1,129 @@
+//! What the dissipation switches share: a coefficient per particle that
+//! relaxes toward a target between the evaluations of the rates, and the
+//! clock of those evaluations.
+
+use rayon::prelude::*;
+
+use crate::particles::CHUNK;
+
+/// The coefficient moves over [min, max].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: f64,
+    pub max: f64,
+}
+
+/// Checks a switch's `alpha_min` against the coefficient it switches
+/// (`alpha`, its largest value) and its `decay` constant, as (key, reason).
+pub fn validate(alpha_min: f64, alpha: f64, decay: f64) -> Result<(), (String, String)> {
+    if !(alpha_min >= 0.0 && alpha_min <= alpha) {
+        return Err((
+            "switch.alpha_min".into(),
+            format!("must lie in [0, alpha = {alpha}] (got {alpha_min})"),
+        ));
+    }
+    if !(decay > 0.0 && decay <= 1.0) {
+        return Err((
+            "switch.decay".into(),
+            format!("must lie in (0, 1] (got {decay})"),
+        ));
+    }
+    Ok(())
+}
+
+/// dα/dt = −(α − α_min)/τ + S (α_max − α) over `dt` with τ and S held
+/// fixed, solved exactly: α relaxes at the rate 1/τ + S toward the balance
+/// of decay and source. `decay_rate` = 1/τ and `source` = S may be 0 or
+/// very large (a cold particle has no sound speed to decay with; a shock
+/// reaching cold gas has an unbounded source) and the result stays within
+/// the bounds.
+#[inline]
+pub fn relax(alpha: f64, dt: f64, decay_rate: f64, source: f64, bounds: Bounds) -> f64 {
+    let (decay_rate, source) = (decay_rate.min(1e300), source.min(1e300));
+    let rate = decay_rate + source;
+    if rate == 0.0 {
+        return alpha;
+    }
+    let balance = (decay_rate * bounds.min + source * bounds.max) / rate;
+    (balance + (alpha - balance) * (-rate * dt).exp()).clamp(bounds.min, bounds.max)
+}
+
+/// The coefficients and the evaluation clock: each evaluation at time t
+/// first advances the coefficients over t − (the previous evaluation's t),
+/// with what the previous force pass measured.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Coefficients {
+    pub alpha: Vec<f64>,
+    /// When the rates were last evaluated.
+    evaluated_at: Option<f64>,
+}
+
+impl Coefficients {
+    /// Every particle at the lower bound.
+    pub fn new(n: usize, bounds: Bounds) -> Self {
+        Self {
+            alpha: vec![bounds.min; n],
+            evaluated_at: None,
+        }
+    }
+
+    /// Moves the clock to the evaluation at `t`: the time since the last
+    /// one, or `None` at the first.
+    pub fn tick(&mut self, t: f64) -> Option<f64> {
+        let since = self.evaluated_at.map(|last| t - last);
+        self.evaluated_at = Some(t);
+        since
+    }
+
+    /// Sets each α_i to `update(i, α_i)`, in parallel.
+    pub fn update(&mut self, update: impl Fn(usize, f64) -> f64 + Sync) {
+        self.alpha
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, alpha)| *alpha = update(i, *alpha));
+    }
+
+    /// ½ (α_i + α_j) of a pair (j the real particle behind a mirror).
+    #[inline]
+    pub fn pair_mean(&self, i: usize, source_j: usize) -> f64 {
+        0.5 * (self.alpha[i] + self.alpha[source_j])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BOUNDS: Bounds = Bounds { min: 0.1, max: 1.0 };
+
+    #[test]
+    fn relaxing_with_only_decay_reaches_the_lower_bound_at_the_decay_rate() {
+        let alpha = relax(1.0, 2.0, 0.5, 0.0, BOUNDS);
+        let expected = 0.1 + 0.9 * (-1.0f64).exp();
+        assert!((alpha - expected).abs() < 1e-15, "{alpha} vs {expected}");
+    }
+
+    #[test]
+    fn an_unbounded_source_sets_the_upper_bound_and_no_rate_changes_nothing() {
+        assert_eq!(relax(0.1, 1e-3, 0.0, f64::INFINITY, BOUNDS), 1.0);
+        assert_eq!(relax(0.1, 1e-3, f64::INFINITY, f64::INFINITY, BOUNDS), 0.55);
+        assert_eq!(relax(0.3, 1.0, 0.0, 0.0, BOUNDS), 0.3);
+    }
+
+    #[test]
+    fn decay_and_source_balance_in_the_long_run() {
+        // −(α − 0.1) + 2 (1 − α) = 0 at α = 2.1 / 3
+        let alpha = relax(0.1, 100.0, 1.0, 2.0, BOUNDS);
+        assert!((alpha - 0.7).abs() < 1e-14, "{alpha}");
+    }
+
+    #[test]
+    fn the_clock_gives_the_time_since_the_previous_evaluation() {
+        let mut coefficients = Coefficients::new(3, BOUNDS);
+        assert_eq!(coefficients.tick(0.0), None);
+        assert_eq!(coefficients.tick(0.25), Some(0.25));
+        assert_eq!(coefficients.tick(0.75), Some(0.5));
+        assert_eq!(coefficients.alpha, vec![0.1; 3]);
+    }
+}
