@@ -3,7 +3,8 @@
 //! Each kernel is defined once by its radial shape f(q) and f'(q); the
 //! normalisation σ_D is derived from that shape by exact Gauss–Legendre
 //! quadrature of ∫ f(q) q^(D-1) dq (the shapes are piecewise polynomials),
-//! so no dimension-dependent constant is copied from a table.
+//! with nodes computed here, so no dimension-dependent constant is copied
+//! from a table.
 
 use serde::{Deserialize, Serialize};
 
@@ -20,16 +21,29 @@ pub enum KernelKind {
     Cubic,
     /// Wendland C2 (the 1D and the 2D/3D forms differ).
     WendlandC2,
+    /// Wendland C4 (Dehnen & Aly 2012, Table 1; the 1D and the 2D/3D forms differ).
+    WendlandC4,
+    /// Schoenberg's quintic spline M6, its support 3h_M6 scaled to 2h
+    /// (h = 1.5 h_M6, so η here is 1.5 times the η of its usual form).
+    Quintic,
 }
 
 impl KernelKind {
-    pub const ALL: [KernelKind; 3] = [KernelKind::Spiky, KernelKind::Cubic, KernelKind::WendlandC2];
+    pub const ALL: [KernelKind; 5] = [
+        KernelKind::Spiky,
+        KernelKind::Cubic,
+        KernelKind::WendlandC2,
+        KernelKind::WendlandC4,
+        KernelKind::Quintic,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             KernelKind::Spiky => "spiky",
             KernelKind::Cubic => "cubic",
             KernelKind::WendlandC2 => "wendland_c2",
+            KernelKind::WendlandC4 => "wendland_c4",
+            KernelKind::Quintic => "quintic",
         }
     }
 }
@@ -90,6 +104,37 @@ impl<const D: usize> Kernel<D> {
                     (s * s * s * s * (1.0 + 2.0 * q), -5.0 * q * s * s * s)
                 }
             }
+            KernelKind::WendlandC4 => {
+                let (t, s) = (0.5 * q, 1.0 - 0.5 * q);
+                let s4 = s * s * s * s;
+                if D == 1 {
+                    // (1 − t)⁵ (1 + 5t + 8t²), t = q/2
+                    (
+                        s4 * s * (1.0 + 5.0 * t + 8.0 * t * t),
+                        -7.0 * t * (1.0 + 4.0 * t) * s4,
+                    )
+                } else {
+                    // (1 − t)⁶ (1 + 6t + 35t²/3)
+                    (
+                        s4 * s * s * (1.0 + 6.0 * t + 35.0 / 3.0 * t * t),
+                        -28.0 / 3.0 * t * (1.0 + 5.0 * t) * s4 * s,
+                    )
+                }
+            }
+            KernelKind::Quintic => {
+                // (3 − u)⁵ − 6 (2 − u)⁵ + 15 (1 − u)⁵, each term where positive, u = 1.5 q
+                let u = 1.5 * q;
+                let (mut f, mut df) = (0.0, 0.0);
+                for (weight, edge) in [(1.0, 3.0), (-6.0, 2.0), (15.0, 1.0)] {
+                    let s: f64 = edge - u;
+                    if s > 0.0 {
+                        let s4 = s * s * s * s;
+                        f += weight * s4 * s;
+                        df -= 7.5 * weight * s4;
+                    }
+                }
+                (f, df)
+            }
         }
     }
 
@@ -97,24 +142,15 @@ impl<const D: usize> Kernel<D> {
     fn breakpoints(&self) -> &'static [f64] {
         match self.kind {
             KernelKind::Cubic => &[1.0],
-            KernelKind::Spiky | KernelKind::WendlandC2 => &[],
+            KernelKind::Quintic => &[2.0 / 3.0, 4.0 / 3.0],
+            KernelKind::Spiky | KernelKind::WendlandC2 | KernelKind::WendlandC4 => &[],
         }
     }
 
     /// ∫₀² f(q) q^(D−1) dq, exact for the polynomial pieces.
     fn radial_moment(&self) -> f64 {
-        // 5-point Gauss–Legendre is exact to degree 9; shapes have degree ≤ 5, times q².
-        let inner = (5.0 - 2.0 * (10.0_f64 / 7.0).sqrt()).sqrt() / 3.0;
-        let outer = (5.0 + 2.0 * (10.0_f64 / 7.0).sqrt()).sqrt() / 3.0;
-        let w_inner = (322.0 + 13.0 * 70.0_f64.sqrt()) / 900.0;
-        let w_outer = (322.0 - 13.0 * 70.0_f64.sqrt()) / 900.0;
-        let rule = [
-            (0.0, 128.0 / 225.0),
-            (-inner, w_inner),
-            (inner, w_inner),
-            (-outer, w_outer),
-            (outer, w_outer),
-        ];
+        // exact to degree 15: shapes have degree ≤ 8, times q²
+        let rule = gauss_legendre(8);
         let mut edges = vec![0.0];
         edges.extend_from_slice(self.breakpoints());
         edges.push(SUPPORT);
@@ -210,6 +246,32 @@ impl<const D: usize> KernelAt<D> {
             -self.derivative_scale * (D as f64 * f + q * df),
         )
     }
+}
+
+/// The n-point Gauss–Legendre rule on [−1, 1] as (node, weight), exact for
+/// polynomials of degree 2n − 1: each node by Newton's method on P_n from
+/// the Chebyshev-like first guess, P_n by its three-term recurrence.
+fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|k| {
+            let mut x = (std::f64::consts::PI * (k as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut derivative = 0.0;
+            for _ in 0..100 {
+                let (mut p, mut p_before) = (1.0, 0.0);
+                for m in 1..=n {
+                    let m = m as f64;
+                    (p, p_before) = (((2.0 * m - 1.0) * x * p - (m - 1.0) * p_before) / m, p);
+                }
+                derivative = n as f64 * (x * p - p_before) / (x * x - 1.0);
+                let step = p / derivative;
+                x -= step;
+                if step.abs() < 1e-16 {
+                    break;
+                }
+            }
+            (x, 2.0 / ((1.0 - x * x) * derivative * derivative))
+        })
+        .collect()
 }
 
 /// Surface of the unit sphere in D dimensions: 2, 2π, 4π.

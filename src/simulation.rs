@@ -96,6 +96,10 @@ pub struct Summary {
     pub solve_seconds: f64,
     /// |E(t_end) − E(0)| / E(0), kinetic plus internal.
     pub energy_error: f64,
+    /// (E(t) − E(0)) / E(0) after steps 1, 2, 4, 8, … and at every output
+    /// time: when the energy error was made.
+    #[serde(default)]
+    pub energy_history: Vec<EnergySample>,
     /// |P(t_end) − P(0) − J_wall| / Σ m|v| at the end (per component,
     /// largest): momentum not accounted for by the walls' impulse.
     pub momentum_error: f64,
@@ -135,6 +139,25 @@ pub struct Summary {
     /// What the set-up warns of (a glass that did not relax), one line each.
     #[serde(default)]
     pub warnings: Vec<String>,
+}
+
+/// The relative energy error after a step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnergySample {
+    pub step: u64,
+    pub time: f64,
+    pub error: f64,
+}
+
+impl<const D: usize> Invariants<D> {
+    fn energy_sample(&self, solver: &Solver<D>) -> EnergySample {
+        let p = solver.particles();
+        EnergySample {
+            step: solver.steps(),
+            time: solver.time(),
+            error: (p.total_energy(p.len()) - self.energy) / self.energy.abs(),
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -208,10 +231,18 @@ fn run_in<const D: usize>(
     let stepping = Instant::now();
     let start = Invariants::of(&solver);
     let mut snapshots = Vec::new();
+    let mut history = Vec::new();
     for t in scene.snapshot_times() {
-        if let Err(breakdown) = solver.advance_to(t, |s| progress(s.time(), s.steps())) {
+        let advanced = solver.advance_to(t, |s| {
+            progress(s.time(), s.steps());
+            if s.steps().is_power_of_two() {
+                history.push(start.energy_sample(s));
+            }
+        });
+        if let Err(breakdown) = advanced {
             // what the run passed through up to the stop, for the report
             let mut summary = Summary::of(scene, &solver, &start, spacing, warnings, None, &[]);
+            summary.energy_history = history;
             summary.setup_seconds = setup_seconds;
             summary.solve_seconds = stepping.elapsed().as_secs_f64();
             summary.wall_seconds = setup_seconds + summary.solve_seconds;
@@ -223,6 +254,12 @@ fn run_in<const D: usize>(
             });
         }
         snapshots.push(snapshot_of(t, &solver));
+        if history
+            .last()
+            .is_none_or(|last| last.step != solver.steps())
+        {
+            history.push(start.energy_sample(&solver));
+        }
     }
     let solve_seconds = stepping.elapsed().as_secs_f64();
     let mut summary = Summary::of(
@@ -237,6 +274,7 @@ fn run_in<const D: usize>(
     summary.setup_seconds = setup_seconds;
     summary.solve_seconds = solve_seconds;
     summary.wall_seconds = setup_seconds + solve_seconds;
+    summary.energy_history = history;
     if let Some((quantity, value)) = non_finite_measure(&summary) {
         return Err(RunError::NonFinite {
             scene: scene.name.clone(),
@@ -346,6 +384,7 @@ impl Summary {
             setup_seconds: 0.0,
             solve_seconds: 0.0,
             energy_error: (p.total_energy(n) - start.energy).abs() / start.energy.abs(),
+            energy_history: Vec::new(),
             momentum_error: (momentum_change - ledger.wall_impulse)
                 .0
                 .iter()

@@ -150,6 +150,94 @@ pub struct StudySpec {
     /// golden table and the report's table record per case, beside the L1 errors.
     #[serde(default)]
     pub golden_figures: Vec<String>,
+    /// A scene key every variant is run at several values of (η per
+    /// kernel): variant `v` becomes `v-<key's last part><value>` for each.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scan: Option<Scan>,
+    /// What the study shows and why, printed under its title in the report.
+    #[serde(default)]
+    pub about: String,
+    /// L1 errors another code measured on the same problem, drawn as a
+    /// reference line beside the variants' in the L1 against N plot.
+    #[serde(default)]
+    pub peer_errors: Vec<PeerErrors>,
+}
+
+/// `[scan]`: a dotted scene key and the values each variant runs it at.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scan {
+    pub key: String,
+    pub values: Vec<f64>,
+}
+
+impl Scan {
+    /// The name of variant `base` at `value`, e.g. `cubic-eta1.2`.
+    pub fn variant_name(&self, base: &str, value: f64) -> String {
+        let last = self.key.rsplit('.').next().unwrap_or(&self.key);
+        format!("{base}-{last}{value}")
+    }
+
+    /// Each variant once per value, with the key set to it.
+    fn expand(&self, variants: &[VariantSpec]) -> Vec<VariantSpec> {
+        variants
+            .iter()
+            .flat_map(|variant| {
+                self.values.iter().map(move |&value| {
+                    let mut at_value = variant.clone();
+                    at_value.name = self.variant_name(&variant.name, value);
+                    at_value.set.insert(self.key.clone(), value.into());
+                    at_value
+                })
+            })
+            .collect()
+    }
+}
+
+/// `[[peer_errors]]`: one code's L1 error of one quantity at some particle counts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeerErrors {
+    /// The line's name in the plot's key: which code, and where it was measured.
+    pub name: String,
+    pub quantity: Quantity,
+    pub particles: Vec<usize>,
+    pub l1: Vec<f64>,
+}
+
+impl PeerErrors {
+    /// The first rule broken, as (key inside the table, reason).
+    fn validate(&self, quantities: &[Quantity]) -> Result<(), (&'static str, String)> {
+        if !quantities.contains(&self.quantity) {
+            return Err((
+                "quantity",
+                format!(
+                    "`{}` is not among the study's quantities",
+                    self.quantity.name()
+                ),
+            ));
+        }
+        if self.particles.is_empty() || self.particles.len() != self.l1.len() {
+            return Err((
+                "l1",
+                format!(
+                    "needs one error per particle count ({} counts, {} errors)",
+                    self.particles.len(),
+                    self.l1.len()
+                ),
+            ));
+        }
+        if self.particles.contains(&0) {
+            return Err(("particles", "a particle count must be at least 1".into()));
+        }
+        match self.l1.iter().find(|e| !(e.is_finite() && **e > 0.0)) {
+            Some(e) => Err((
+                "l1",
+                format!("an error must be positive and finite (got {e})"),
+            )),
+            None => Ok(()),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -403,6 +491,9 @@ pub struct StudyOutcome {
     /// tolerance sweep: its state is uniform).
     pub largest: CaseResult,
     pub profiles: Vec<Profile>,
+    /// With several variants: each variant's profile at the end time, of
+    /// its case at the largest count of the first variant (if it ran it).
+    pub variant_profiles: Vec<(String, Profile)>,
 }
 
 impl Study {
@@ -466,6 +557,10 @@ impl Study {
                 "name at least one of rho, v, p, y".into(),
             ));
         }
+        for (k, peer) in spec.peer_errors.iter().enumerate() {
+            peer.validate(&spec.quantities)
+                .map_err(|(key, reason)| fail(&format!("peer_errors[{k}].{key}"), reason))?;
+        }
         let thresholds = [
             ("gate.min_order", &spec.gate.min_order),
             ("gate.max_error", &spec.gate.max_error),
@@ -503,6 +598,17 @@ impl Study {
                 "gate.max_energy_error",
                 format!("the threshold must be a finite number ≥ 0 (got {energy})"),
             ));
+        }
+        if let Some(scan) = &spec.scan {
+            if spec.variants.is_empty() {
+                return Err(fail("scan", "scans the variants: name at least one".into()));
+            }
+            if scan.values.is_empty() || scan.values.iter().any(|v| !v.is_finite()) {
+                return Err(fail(
+                    "scan.values",
+                    "needs one or more finite values".into(),
+                ));
+            }
         }
         for (k, variant) in spec.variants.iter().enumerate() {
             let key = format!("variants[{k}].name");
@@ -554,10 +660,17 @@ impl Study {
                 counts: None,
             }]
         } else {
-            spec.variants
+            let variant_specs = match &spec.scan {
+                Some(scan) => scan.expand(&spec.variants),
+                None => spec.variants.clone(),
+            };
+            let scanned = spec.scan.as_ref().map_or(1, |scan| scan.values.len());
+            variant_specs
                 .iter()
                 .enumerate()
                 .map(|(k, variant)| {
+                    // a scanned variant's errors are those of the study file's entry
+                    let k = k / scanned;
                     let (own, own_file) = match &variant.scene {
                         Some(file) => read_scene(&format!("variants[{k}].scene"), file)?,
                         None => (base.clone(), scene_file.clone()),
@@ -743,6 +856,8 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
         .expect("validated non-empty");
     let mut cases = Vec::new();
     let mut largest = None;
+    // each variant's last snapshot at the first variant's finest count
+    let mut finest_by_variant = Vec::new();
     for this in &study.variants {
         let (variant, base) = (&this.name, &this.scene);
         for point in study.points(this, options.quick) {
@@ -772,6 +887,10 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
                     .to_string(),
                 summary,
             };
+            if point == finest && study.variants.len() > 1 && axis == Axis::Particles {
+                let last = snapshots.last().expect("the end time is always a snapshot");
+                finest_by_variant.push((variant.clone(), this.scene.clone(), last.clone()));
+            }
             if largest.is_none() && point == finest {
                 largest = Some((case.clone(), snapshots));
             }
@@ -798,6 +917,20 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
                 .collect()
         }
     };
+    let variant_profiles = finest_by_variant
+        .iter()
+        .map(|(variant, scene, last)| {
+            let reference = simulation::reference_for(scene)
+                .map_err(|reason| StudyError::Exact {
+                    scene: scene.name.clone(),
+                    reason,
+                })?
+                .ok_or_else(|| StudyError::NoExact {
+                    scene: scene.name.clone(),
+                })?;
+            Ok((variant.clone(), profile(last, reference.as_ref())))
+        })
+        .collect::<Result<Vec<_>, StudyError>>()?;
     let (orders, costs, substeps) = fits(study, &cases)?;
     let mut scene_names: Vec<&str> = Vec::new();
     for v in &study.variants {
@@ -815,6 +948,7 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
         substeps,
         largest,
         profiles,
+        variant_profiles,
     };
     write_results(&options.out.join("results.csv"), &outcome)?;
     Ok(outcome)

@@ -434,7 +434,7 @@ fn spiky_matches_closed_form() {
 ///   Wendland C2 (1D form (1−q/2)³(1+3q/2), 2D/3D form (1−q/2)⁴(1+2q)):
 ///            σ = 5/8, 7/(4π), 21/(16π),    W(0) = σ/h^D
 #[test]
-fn cubic_and_wendland_match_literature_constants() {
+fn every_normalisation_matches_the_literature() {
     fn check<const D: usize>(kind: KernelKind, sigma: f64) {
         let kernel = Kernel::<D>::new(kind);
         for h in HS {
@@ -453,6 +453,16 @@ fn cubic_and_wendland_match_literature_constants() {
     check::<1>(KernelKind::WendlandC2, 5.0 / 8.0);
     check::<2>(KernelKind::WendlandC2, 7.0 / (4.0 * PI));
     check::<3>(KernelKind::WendlandC2, 21.0 / (16.0 * PI));
+    // Dehnen & Aly (2012), Table 1, for the support H = 2h: σ_H / 2^D
+    check::<1>(KernelKind::WendlandC4, 3.0 / 2.0 / 2.0);
+    check::<2>(KernelKind::WendlandC4, 9.0 / PI / 4.0);
+    check::<3>(KernelKind::WendlandC4, 495.0 / (32.0 * PI) / 8.0);
+    // M6 with support 3 h_M6 (Price 2012, J. Comput. Phys. 231, 759, §2.5):
+    // 1/120, 7/(478π), 1/(120π), times 1.5^D for h = 1.5 h_M6, times its
+    // shape at the centre, 3⁵ − 6·2⁵ + 15 = 66
+    check::<1>(KernelKind::Quintic, 66.0 * 1.5 / 120.0);
+    check::<2>(KernelKind::Quintic, 66.0 * 2.25 * 7.0 / (478.0 * PI));
+    check::<3>(KernelKind::Quintic, 66.0 * 3.375 / (120.0 * PI));
 }
 
 #[test]
@@ -460,7 +470,7 @@ fn every_kernel_is_listed_once() {
     let mut names: Vec<&str> = KernelKind::ALL.iter().map(|k| k.name()).collect();
     names.sort_unstable();
     names.dedup();
-    assert_eq!(names.len(), 3);
+    assert_eq!(names.len(), 5);
     for kind in KernelKind::ALL {
         assert_eq!(Kernel::<2>::new(kind).kind(), kind);
     }

@@ -107,3 +107,47 @@ fn a_blast_that_reaches_no_particle_is_refused() {
         "sedov.toml: key `blast.center`: must lie inside the domain (got [0.7, 0.0])"
     );
 }
+
+/// The first steps after the deposit make most of the energy error; the
+/// energy control shortens the steps after one that changes the total energy
+/// by more than the tolerance, and the energy history shows when the error
+/// was made (its last entry is the run's energy error).
+#[test]
+fn the_energy_control_keeps_the_blast_s_energy_error_small() {
+    let mut plain = common::scene("sedov.toml", 2000);
+    plain.time_step.energy_tolerance = None;
+    let mut controlled = plain.clone();
+    controlled.time_step.energy_tolerance = Some(5e-7);
+    let plain = simulation::run(&plain, |_, _| {}).unwrap().summary;
+    let controlled = simulation::run(&controlled, |_, _| {}).unwrap().summary;
+    // measured at 2000 particles: 6.5e-4 plain, 1.08e-4 controlled
+    assert!(
+        controlled.energy_error < 1.5e-4 && controlled.energy_error < 0.25 * plain.energy_error,
+        "energy error {:e} controlled, {:e} plain",
+        controlled.energy_error,
+        plain.energy_error
+    );
+    assert!(
+        controlled.steps > plain.steps,
+        "{} vs {}",
+        controlled.steps,
+        plain.steps
+    );
+    for summary in [&plain, &controlled] {
+        let history = &summary.energy_history;
+        let last = history.last().unwrap();
+        assert_eq!((last.step, last.time), (summary.steps, summary.time));
+        assert_eq!(last.error.abs(), summary.energy_error);
+        assert!(history[..history.len() - 1]
+            .iter()
+            .all(|sample| sample.step.is_power_of_two()));
+    }
+    // without control, most of the error is made in the first 16 steps
+    let early = plain.energy_history.iter().find(|s| s.step == 16).unwrap();
+    assert!(
+        early.error.abs() > 0.5 * plain.energy_error,
+        "{:e} by step 16 of {:e}",
+        early.error,
+        plain.energy_error
+    );
+}

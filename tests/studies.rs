@@ -516,3 +516,62 @@ fn a_case_that_stops_is_reported_and_fails_the_gate() {
     let again = sweep(&study, &out);
     assert_eq!(again.cases, outcome.cases, "the stopped cases are reused");
 }
+
+/// A scan runs every variant at every value of its key, as `<variant>-<key><value>`;
+/// the report marks each variant's best value, and another code's errors
+/// are drawn in the convergence plot under their name.
+#[test]
+fn a_scan_runs_each_variant_at_each_value_and_the_report_names_the_best() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = format!(
+        "{GOOD}\n[scan]\nkey = \"kernel.eta\"\nvalues = [1.2, 1.6]\n\
+         [[variants]]\nname = \"cubic\"\nset = {{ \"kernel.kind\" = \"cubic\" }}\n\
+         [[variants]]\nname = \"wendland_c2\"\nset = {{ \"kernel.kind\" = \"wendland_c2\" }}\n\
+         [[peer_errors]]\nname = \"a peer code\"\nquantity = \"rho\"\nparticles = [100, 200]\nl1 = [0.05, 0.03]\n"
+    );
+    let study = Study::load(&write_study(dir.path(), &body)).unwrap();
+    let names: Vec<&str> = study.variants.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "cubic-eta1.2",
+            "cubic-eta1.6",
+            "wendland_c2-eta1.2",
+            "wendland_c2-eta1.6"
+        ]
+    );
+    assert_eq!(study.variants[1].scene.kernel.eta, 1.6);
+    let outcome = sweep(&study, &dir.path().join("out"));
+    let page = markdown::report(std::slice::from_ref(&outcome), "test");
+    assert!(page.contains("**Scan of `kernel.eta`**"), "{page}");
+    for base in ["cubic", "wendland_c2"] {
+        let errors: Vec<f64> = ["1.2", "1.6"]
+            .iter()
+            .map(|value| {
+                let name = format!("{base}-eta{value}");
+                let case = outcome
+                    .cases
+                    .iter()
+                    .filter(|c| c.variant == name)
+                    .max_by_key(|c| c.summary.particles)
+                    .unwrap();
+                case.error(Quantity::Rho)
+            })
+            .collect();
+        let best = if errors[0] <= errors[1] { "1.2" } else { "1.6" };
+        let row = page
+            .lines()
+            .find(|line| line.starts_with(&format!("| {base} | 200 |")))
+            .unwrap_or_else(|| panic!("no scan row for {base}:\n{page}"));
+        assert!(row.ends_with(&format!(" {best} |")), "{row}");
+        assert_eq!(row.matches("**").count(), 2, "{row}");
+    }
+    let plots = dir.path().join("plots");
+    markdown::study_plots(&plots, &outcome, "test").unwrap();
+    let svg = std::fs::read_to_string(plots.join("convergence_rho.svg")).unwrap();
+    assert!(
+        svg.contains("a peer code"),
+        "the peer's line is not in the key"
+    );
+    assert!(plots.join("profiles_variants.svg").exists());
+}

@@ -21,6 +21,13 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
         return tolerance_plots(dir, outcome, &label);
     }
     plots::profile_plot(dir, "profiles", &outcome.profiles, &label)?;
+    if !outcome.variant_profiles.is_empty() {
+        let label = PlotLabel {
+            kernel: "each variant's".into(),
+            ..label.clone()
+        };
+        plots::variant_profile_plot(dir, "profiles_variants", &outcome.variant_profiles, &label)?;
+    }
     if let Some(last) = reaction_profile(outcome) {
         plots::reaction_plot(dir, "reaction_zone", last, &label)?;
     }
@@ -58,13 +65,15 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
             error_series(outcome, *quantity, x_of, costs)
         };
         let name = quantity.name();
+        let mut convergence = series(&|c| c.summary.spacing, false);
+        convergence.extend(peer_series(outcome, *quantity));
         plots::loglog_plot(
             dir,
             &format!("convergence_{name}"),
             &format!("L1({name}) against mean particle spacing"),
             "mean particle spacing (V/N)^(1/d)",
             &format!("L1({name})"),
-            &series(&|c| c.summary.spacing, false),
+            &convergence,
             &label,
         )?;
         plots::loglog_plot(
@@ -128,6 +137,29 @@ fn error_series(
                 y: rows.iter().map(|c| c.error(quantity)).collect(),
                 fit,
             }
+        })
+        .collect()
+}
+
+/// Another code's errors of `quantity` (`peer_errors`), at the spacing of
+/// their particle counts in the study's volume.
+fn peer_series(outcome: &StudyOutcome, quantity: Quantity) -> Vec<Series> {
+    let largest = &outcome.largest.summary;
+    let volume = largest.spacing.powi(largest.dim as i32) * largest.particles as f64;
+    outcome
+        .spec
+        .peer_errors
+        .iter()
+        .filter(|peer| peer.quantity == quantity)
+        .map(|peer| Series {
+            name: peer.name.clone(),
+            x: peer
+                .particles
+                .iter()
+                .map(|&n| (volume / n as f64).powf(1.0 / largest.dim as f64))
+                .collect(),
+            y: peer.l1.clone(),
+            fit: None,
         })
         .collect()
 }
@@ -308,6 +340,9 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
         "full sweep"
     };
     let _ = writeln!(page, "## {} (`{}`, {sweep})\n", spec.title, spec.name);
+    if !spec.about.is_empty() {
+        let _ = writeln!(page, "{}\n", spec.about.trim());
+    }
     if spec.axis() == Axis::Tolerance {
         tolerance_section(page, outcome);
         return;
@@ -318,6 +353,14 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
         "Profiles of the largest case ({} particles, kernel {}) against the exact solution.\n",
         outcome.largest.summary.particles, outcome.largest.kernel
     );
+    if !outcome.variant_profiles.is_empty() {
+        let _ = writeln!(
+            page,
+            "![profiles of the variants]({}/profiles_variants.png)\n\nEvery variant at the end \
+             time, each at {} particles.\n",
+            spec.name, outcome.largest.summary.particles
+        );
+    }
     if reaction_profile(outcome).is_some() {
         let _ = writeln!(
             page,
@@ -366,6 +409,7 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
         let _ = writeln!(page);
     }
 
+    scan_table(page, outcome);
     let _ = writeln!(page, "\n**Fitted orders** (L1 ∝ spacing^p)\n");
     order_table(page, outcome, quantities, false);
     for q in quantities {
@@ -408,6 +452,68 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
     }
     phase_table(page, outcome);
     gate_verdict(page, outcome);
+}
+
+/// A scan's table: each variant's L1 of the first quantity at every value
+/// of the scanned key, at its largest count, and the value that does best.
+fn scan_table(page: &mut String, outcome: &StudyOutcome) {
+    let Some(scan) = &outcome.spec.scan else {
+        return;
+    };
+    let quantity = outcome.spec.quantities[0];
+    let _ = writeln!(
+        page,
+        "\n**Scan of `{}`**: L1({}) at each variant's largest count; the best value in bold\n",
+        scan.key,
+        quantity.name()
+    );
+    let mut header = String::from("| variant | N |");
+    let mut rule = String::from("|---|---:|");
+    for value in &scan.values {
+        let _ = write!(header, " {value} |");
+        rule.push_str("---:|");
+    }
+    let _ = writeln!(page, "{header} best |\n{rule}---:|");
+    for base in &outcome.spec.variants {
+        let at_value: Vec<Option<&CaseResult>> = scan
+            .values
+            .iter()
+            .map(|&value| {
+                let name = scan.variant_name(&base.name, value);
+                variant_cases(outcome, &name)
+                    .into_iter()
+                    .max_by_key(|c| c.summary.particles)
+            })
+            .collect();
+        let errors: Vec<f64> = at_value
+            .iter()
+            .map(|case| case.map_or(f64::NAN, |c| c.error(quantity)))
+            .collect();
+        let best = (0..errors.len())
+            .filter(|&k| errors[k].is_finite())
+            .min_by(|&a, &b| errors[a].total_cmp(&errors[b]));
+        let particles = at_value
+            .iter()
+            .flatten()
+            .map(|c| c.summary.particles)
+            .max()
+            .unwrap_or(0);
+        let _ = write!(page, "| {} | {particles} |", base.name);
+        for (k, error) in errors.iter().enumerate() {
+            let text = if error.is_finite() {
+                format!("{error:.4}")
+            } else {
+                "–".into()
+            };
+            let _ = if Some(k) == best {
+                write!(page, " **{text}** |")
+            } else {
+                write!(page, " {text} |")
+            };
+        }
+        let best = best.map_or("–".into(), |k| scan.values[k].to_string());
+        let _ = writeln!(page, " {best} |");
+    }
 }
 
 /// The gate's verdict on the study.

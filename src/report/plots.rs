@@ -99,7 +99,38 @@ pub fn profile_plot(
     if profiles.is_empty() {
         return Err(PlotError::NoProfiles { stem: stem.into() });
     }
-    write_figure(dir, stem, &ProfileFigure { profiles, label })
+    write_figure(
+        dir,
+        stem,
+        &ProfileFigure {
+            profiles,
+            names: &[],
+            label,
+        },
+    )
+}
+
+/// Writes `<dir>/<stem>.png` and `<dir>/<stem>.svg` like [`profile_plot`], one profile per
+/// variant (named in the key, each in its own colour) over the exact solution.
+pub fn variant_profile_plot(
+    dir: &Path,
+    stem: &str,
+    variants: &[(String, Profile)],
+    label: &PlotLabel,
+) -> Result<(), PlotError> {
+    if variants.is_empty() {
+        return Err(PlotError::NoProfiles { stem: stem.into() });
+    }
+    let (names, profiles): (Vec<String>, Vec<Profile>) = variants.iter().cloned().unzip();
+    write_figure(
+        dir,
+        stem,
+        &ProfileFigure {
+            profiles: &profiles,
+            names: &names,
+            label,
+        },
+    )
 }
 
 /// Writes `<dir>/<stem>.png` and `<dir>/<stem>.svg`: log–log axes, each series as markers joined
@@ -249,12 +280,24 @@ fn register_font() {
 
 struct ProfileFigure<'a> {
     profiles: &'a [Profile],
+    /// One name per profile (variants at one time), or none (one run's profiles over time).
+    names: &'a [String],
     label: &'a PlotLabel,
 }
 
 impl ProfileFigure<'_> {
+    /// Profile i's colour: a variant's series colour, else its place in time.
+    fn colour(&self, i: usize) -> RGBColor {
+        if self.names.is_empty() {
+            time_colour(i, self.profiles.len())
+        } else {
+            SERIES_COLOURS[i % SERIES_COLOURS.len()]
+        }
+    }
+
     fn title(&self) -> String {
-        let times: Vec<String> = self.profiles.iter().map(|p| number(p.time)).collect();
+        let mut times: Vec<String> = self.profiles.iter().map(|p| number(p.time)).collect();
+        times.dedup();
         let times = match times.as_slice() {
             [first, .., last] if times.len() > 4 => {
                 format!("t = {first} … {last} ({} times)", times.len())
@@ -295,17 +338,20 @@ impl ProfileFigure<'_> {
 
     fn key(&self) -> Vec<KeyEntry> {
         let n = self.profiles.len();
-        let mut key: Vec<KeyEntry> = if n == 1 {
+        let mut key: Vec<KeyEntry> = if !self.names.is_empty() {
+            self.names
+                .iter()
+                .enumerate()
+                .map(|(i, name)| KeyEntry::new(Mark::Dot(self.colour(i)), name))
+                .collect()
+        } else if n == 1 {
             vec![KeyEntry::new(Mark::Dot(BLACK), "SPH particles")]
         } else {
             self.profiles
                 .iter()
                 .enumerate()
                 .map(|(i, p)| {
-                    KeyEntry::new(
-                        Mark::Dot(time_colour(i, n)),
-                        format!("t = {}", number(p.time)),
-                    )
+                    KeyEntry::new(Mark::Dot(self.colour(i)), format!("t = {}", number(p.time)))
                 })
                 .collect()
         };
@@ -334,7 +380,6 @@ impl ProfileFigure<'_> {
     {
         // Rows are (coordinate, ρ, v, p), so panel k plots column k + 1.
         let column = panel + 1;
-        let n = self.profiles.len();
         let content = Panel {
             caption: PANELS[panel],
             x_desc: self.profiles[0].coordinate,
@@ -342,7 +387,7 @@ impl ProfileFigure<'_> {
                 .profiles
                 .iter()
                 .enumerate()
-                .map(|(i, p)| (finite(&p.particles, column).collect(), time_colour(i, n)))
+                .map(|(i, p)| (finite(&p.particles, column).collect(), self.colour(i)))
                 .collect(),
             exact: self
                 .profiles

@@ -11,6 +11,7 @@
 mod audit;
 mod boundaries;
 mod density_pass;
+mod energy_control;
 mod forces;
 mod ledger;
 
@@ -59,6 +60,11 @@ pub struct TimeStepControl {
     /// A run still stepping after this many seconds (from its set-up) stops with an error.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_wall_seconds: Option<f64>,
+    /// The largest relative change of the total energy one step may make:
+    /// the steps after one that made more are shortened (`energy_control`).
+    /// Only for scenes whose energy is conserved (no sources, no inflow).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy_tolerance: Option<f64>,
 }
 
 fn default_force_factor() -> f64 {
@@ -83,6 +89,12 @@ impl TimeStepControl {
         }
         if self.max_steps == Some(0) {
             return Err(("max_steps".into(), "must be at least 1 (got 0)".into()));
+        }
+        if let Some(tolerance) = self.energy_tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
+            return Err((
+                "energy_tolerance".into(),
+                format!("must lie in (0, 1) (got {tolerance})"),
+            ));
         }
         if let Some(seconds) = self
             .max_wall_seconds
@@ -168,6 +180,7 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     /// The walls' push at the latest rate evaluation.
     wall_push_now: ledger::WallPush<D>,
     ledger: Ledger<D>,
+    energy_control: Option<energy_control::EnergyControl>,
 }
 
 impl<const D: usize, E: Effect> Solver<D, E> {
@@ -200,7 +213,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             wall_acceleration: Vec::new(),
             wall_push_now: Default::default(),
             ledger: Ledger::default(),
+            energy_control: None,
         };
+        solver.energy_control = config_energy_control(&solver);
         solver.compute_rates(0.0)?;
         solver.record_extremes();
         (solver.dt_next, solver.dt_limiting) = solver.audit()?;
@@ -388,8 +403,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.time += dt;
         self.steps += 1;
         self.record_extremes();
+        let energy = self
+            .energy_control
+            .as_ref()
+            .map(|_| self.particles.total_energy(self.particles.len()));
         self.timings.integration += started.elapsed().as_secs_f64();
         (self.dt_next, self.dt_limiting) = self.audit()?;
+        if let (Some(control), Some(energy)) = (&mut self.energy_control, energy) {
+            self.dt_next *= control.after_step(energy);
+        }
         if !self.dt_first.is_finite() {
             self.dt_first = self.dt_next;
         }
@@ -459,6 +481,19 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 }
 
+/// The energy control a scene's `energy_tolerance` asks for, from the
+/// particles' energy at the start.
+fn config_energy_control<const D: usize, E: Effect>(
+    solver: &Solver<D, E>,
+) -> Option<energy_control::EnergyControl> {
+    let p = &solver.particles;
+    solver
+        .config
+        .time_step
+        .energy_tolerance
+        .map(|tolerance| energy_control::EnergyControl::new(tolerance, p.total_energy(p.len())))
+}
+
 /// A particle's kernel at its h and p/(Ωρ²): worked out once per particle
 /// rather than once per pair.
 #[derive(Clone, Copy)]
@@ -511,6 +546,7 @@ mod tests {
                 energy: 0.3,
                 max_steps: None,
                 max_wall_seconds: None,
+                energy_tolerance: None,
             },
         };
         let particles = Particles::new(

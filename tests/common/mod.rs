@@ -46,6 +46,7 @@ pub fn open_line(length: f64, materials: Materials) -> SolverConfig<1> {
             energy: 0.3,
             max_steps: None,
             max_wall_seconds: None,
+            energy_tolerance: None,
         },
     }
 }
