@@ -903,14 +903,7 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
         // a reactor's state is uniform: there is no profile to show
         Axis::Tolerance => Vec::new(),
         Axis::Particles => {
-            let reference = simulation::reference_for(reference_scene)
-                .map_err(|reason| StudyError::Exact {
-                    scene: reference_scene.name.clone(),
-                    reason,
-                })?
-                .ok_or_else(|| StudyError::NoExact {
-                    scene: reference_scene.name.clone(),
-                })?;
+            let reference = reference_of(reference_scene)?;
             largest_snapshots
                 .iter()
                 .map(|s| profile(s, reference.as_ref()))
@@ -920,14 +913,7 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
     let variant_profiles = finest_by_variant
         .iter()
         .map(|(variant, scene, last)| {
-            let reference = simulation::reference_for(scene)
-                .map_err(|reason| StudyError::Exact {
-                    scene: scene.name.clone(),
-                    reason,
-                })?
-                .ok_or_else(|| StudyError::NoExact {
-                    scene: scene.name.clone(),
-                })?;
+            let reference = reference_of(scene)?;
             Ok((variant.clone(), profile(last, reference.as_ref())))
         })
         .collect::<Result<Vec<_>, StudyError>>()?;
@@ -952,6 +938,18 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
     };
     write_results(&options.out.join("results.csv"), &outcome)?;
     Ok(outcome)
+}
+
+/// The scene's reference, which a profile needs.
+fn reference_of(scene: &Scene) -> Result<Box<dyn Reference>, StudyError> {
+    simulation::reference_for(scene)
+        .map_err(|reason| StudyError::Exact {
+            scene: scene.name.clone(),
+            reason,
+        })?
+        .ok_or_else(|| StudyError::NoExact {
+            scene: scene.name.clone(),
+        })
 }
 
 /// Larger is finer: the particle count, or the inverse tolerance.

@@ -41,6 +41,16 @@ fn sedov() {
 }
 
 #[test]
+fn sedov_effects() {
+    gate("sedov_effects");
+}
+
+#[test]
+fn sedov_eta() {
+    gate("sedov_eta");
+}
+
+#[test]
 fn tnt() {
     gate("tnt");
 }

@@ -241,14 +241,15 @@ impl Effect for ViscositySwitch {
         let g = sum.gradient;
         let dim = self.dim;
         let divergence: f64 = (0..dim).map(|a| g[a][a]).sum();
-        let mut shear = 0.0;
-        for a in 0..dim {
-            for b in 0..dim {
+        // tr(S Sᵀ) of S = ½ (∇v + ∇vᵀ) − (∇·v / D) I
+        let shear: f64 = (0..dim)
+            .flat_map(|a| (0..dim).map(move |b| (a, b)))
+            .map(|(a, b)| {
                 let isotropic = if a == b { divergence / dim as f64 } else { 0.0 };
                 let s = 0.5 * (g[a][b] + g[b][a]) - isotropic;
-                shear += s * s;
-            }
-        }
+                s * s
+            })
+            .sum();
         self.flow[i] = Flow {
             divergence,
             shear,

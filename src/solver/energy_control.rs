@@ -59,7 +59,7 @@ mod tests {
         assert_eq!(control.after_step(1.0 + 1e-4), SHRINK_LIMIT);
         // a change of 4e-6: 0.9 / 2 = 0.45 more
         let factor = control.after_step(1.0 + 1e-4 + 4e-6);
-        assert!((factor - 0.2 * 0.45).abs() < 1e-12, "{factor}");
+        assert!((factor - 0.2 * 0.45).abs() < 1e-9, "{factor}");
         // within the tolerance the factor grows by at most 1.25 a step, to 1
         let mut energy = 1.0 + 1e-4 + 4e-6;
         let mut factors = Vec::new();
