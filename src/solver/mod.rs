@@ -192,6 +192,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         particles: Particles<D>,
     ) -> Result<Self, Breakdown> {
         effects.start(&particles);
+        let energy_control = config.time_step.energy_tolerance.map(|tolerance| {
+            energy_control::EnergyControl::new(tolerance, particles.total_energy(particles.len()))
+        });
         let mut solver = Self {
             config,
             effects,
@@ -213,9 +216,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             wall_acceleration: Vec::new(),
             wall_push_now: Default::default(),
             ledger: Ledger::default(),
-            energy_control: None,
+            energy_control,
         };
-        solver.energy_control = config_energy_control(&solver);
         solver.compute_rates(0.0)?;
         solver.record_extremes();
         (solver.dt_next, solver.dt_limiting) = solver.audit()?;
@@ -479,19 +481,6 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings.forces += started.elapsed().as_secs_f64();
         Ok(())
     }
-}
-
-/// The energy control a scene's `energy_tolerance` asks for, from the
-/// particles' energy at the start.
-fn config_energy_control<const D: usize, E: Effect>(
-    solver: &Solver<D, E>,
-) -> Option<energy_control::EnergyControl> {
-    let p = &solver.particles;
-    solver
-        .config
-        .time_step
-        .energy_tolerance
-        .map(|tolerance| energy_control::EnergyControl::new(tolerance, p.total_energy(p.len())))
 }
 
 /// A particle's kernel at its h and p/(Ωρ²): worked out once per particle
