@@ -12,6 +12,7 @@ pub mod init;
 pub mod io;
 pub mod kernel;
 pub mod materials;
+pub mod memory;
 pub mod metrics;
 pub mod neighbor_list;
 pub mod neighbors;

@@ -42,24 +42,26 @@ impl<const D: usize> NeighborList<D> {
         let grid = CellGrid::build(positions, domain, cell_size);
         let blocks = n.div_ceil(BLOCK);
         let block = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
-        let gathered: Vec<Rows<(u32, f64)>> = (0..blocks)
+        let gathered: Vec<Rows<u32>> = (0..blocks)
             .into_par_iter()
             .map(|b| {
                 let mut rows = Rows::new();
                 for i in block(b) {
-                    grid.for_each_within(positions, domain, &positions[i], reach[i], |j, r| {
+                    grid.for_each_within(positions, domain, &positions[i], reach[i], |j, _| {
                         if j != i {
-                            rows.entries.push((j as u32, r));
+                            rows.entries.push(j as u32);
                         }
                     });
                     rows.end_row();
                 }
-                rows
+                rows.finished()
             })
             .collect();
         let gathered_row = |i: usize| gathered[i / BLOCK].row(i % BLOCK);
         // Pairs that only j's reach covers (reach_i ≤ r < reach_j) are handed
         // over from j's row; only a reach beyond the narrowest can have any.
+        // r is worked out again as the grid did (the rows keep no distances:
+        // in 3D they would treble the list's peak memory).
         let narrowest = reach.iter().cloned().fold(f64::INFINITY, f64::min);
         let mut handed_over: Vec<(u32, u32)> = (0..n)
             .into_par_iter()
@@ -69,8 +71,12 @@ impl<const D: usize> NeighborList<D> {
                 let reach = &reach;
                 gathered_row(j)
                     .iter()
-                    .filter(move |&&(i, r)| r >= reach[i as usize])
-                    .map(move |&(i, _)| (i, j as u32))
+                    .filter(move |&&i| {
+                        let x_i = &positions[i as usize];
+                        let r = domain.separation(&positions[j], x_i).norm_squared().sqrt();
+                        r >= reach[i as usize]
+                    })
+                    .map(move |&i| (i, j as u32))
             })
             .collect();
         handed_over.par_sort_unstable();
@@ -80,16 +86,17 @@ impl<const D: usize> NeighborList<D> {
                 let mut rows = Rows::new();
                 let mut next = handed_over.partition_point(|&(i, _)| (i as usize) < b * BLOCK);
                 for i in block(b) {
-                    rows.entries.extend(gathered_row(i).iter().map(|&(j, _)| j));
+                    rows.entries.extend_from_slice(gathered_row(i));
                     while next < handed_over.len() && handed_over[next].0 as usize == i {
                         rows.entries.push(handed_over[next].1);
                         next += 1;
                     }
                     rows.end_row();
                 }
-                rows
+                rows.finished()
             })
             .collect();
+        drop(gathered); // before the rows are joined: the list's peak memory
         let mut start = Vec::with_capacity(n + 1);
         start.push(0);
         let mut index = Vec::with_capacity(rows.iter().map(|r| r.entries.len()).sum());
@@ -191,6 +198,14 @@ impl<T> Rows<T> {
     /// Closes the row being filled.
     fn end_row(&mut self) {
         self.ends.push(self.entries.len() as u32);
+    }
+
+    /// The block as kept while the others are gathered: without the
+    /// spare capacity of its growth (up to half of it), which all blocks
+    /// together would add to the list's peak memory.
+    fn finished(mut self) -> Self {
+        self.entries.shrink_to_fit();
+        self
     }
 
     fn row(&self, k: usize) -> &[T] {

@@ -9,6 +9,7 @@ use crate::effects::{Context, Effect};
 use crate::exact::{self, ExactError, Reference};
 use crate::init::{self, InitError};
 use crate::kernel::Kernel;
+use crate::memory;
 use crate::metrics::{self, L1Errors};
 use crate::scene::{ExactSpec, Scene};
 use crate::snapshot::Snapshot;
@@ -410,6 +411,11 @@ impl Summary {
 
 /// The solver at t = 0 for `scene`, the mean initial particle spacing, and
 /// what the set-up warns of.
+/// The solver of `scene`, set up at t = 0 (what a benchmark steps).
+pub fn set_up<const D: usize>(scene: &Scene) -> Result<Solver<D>, RunError> {
+    solver_for(scene).map(|(solver, ..)| solver)
+}
+
 fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<String>), RunError> {
     let breakdown = |breakdown| RunError::Breakdown {
         scene: scene.name.clone(),
@@ -481,18 +487,29 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
     Ok((solver, spacing, warnings))
 }
 
-/// Throughput of the solver on `scene`: `steps` steps after set-up.
+/// Throughput of the solver on `scene`: its run to the end time, or
+/// `steps` steps after set-up, and the memory it held.
 #[derive(Clone, Debug, Serialize)]
 pub struct StepRate {
     pub particles: usize,
     pub steps: u64,
+    /// The simulated time reached.
+    pub time: f64,
+    /// Seconds of stepping (set-up excluded).
     pub seconds: f64,
     pub particle_steps_per_second: f64,
     pub phase_seconds: PhaseTimings,
     pub neighbor_list_builds: u64,
+    /// Newton iterations of the smoothing lengths per particle-step (0
+    /// without adaptive h).
+    pub h_iterations_per_particle_step: f64,
+    /// The process's peak resident memory while stepping, and that less
+    /// what it held before the set-up, per particle (None off Linux).
+    pub peak_memory_bytes: Option<u64>,
+    pub bytes_per_particle: Option<f64>,
 }
 
-pub fn step_rate(scene: &Scene, steps: u64) -> Result<StepRate, RunError> {
+pub fn step_rate(scene: &Scene, steps: Option<u64>) -> Result<StepRate, RunError> {
     match scene.dim {
         1 => step_rate_in::<1>(scene, steps),
         2 => step_rate_in::<2>(scene, steps),
@@ -501,27 +518,45 @@ pub fn step_rate(scene: &Scene, steps: u64) -> Result<StepRate, RunError> {
     }
 }
 
-fn step_rate_in<const D: usize>(scene: &Scene, steps: u64) -> Result<StepRate, RunError> {
+fn step_rate_in<const D: usize>(scene: &Scene, steps: Option<u64>) -> Result<StepRate, RunError> {
     let breakdown = |breakdown| RunError::Breakdown {
         scene: scene.name.clone(),
         breakdown,
     };
+    let resident_before = memory::resident_bytes();
     let (mut solver, _, _) = solver_for::<D>(scene)?;
+    // the glass relaxation's buffers are gone: the peak is the stepping's
+    memory::reset_peak();
     let before = solver.timings();
     let builds_before = solver.neighbor_list_builds();
     let started = Instant::now();
-    for _ in 0..steps {
-        solver.step_toward(f64::INFINITY).map_err(breakdown)?;
+    match steps {
+        Some(steps) => {
+            for _ in 0..steps {
+                solver.step_toward(f64::INFINITY).map_err(breakdown)?;
+            }
+        }
+        None => solver
+            .advance_to(scene.end_time, |_| {})
+            .map_err(breakdown)?,
     }
     let seconds = started.elapsed().as_secs_f64();
-    let after = solver.timings();
     let particles = solver.particles().len();
+    let particle_steps = (particles as u64 * solver.steps()) as f64;
+    let h_iterations = solver.counters().get("adaptive_h").copied().unwrap_or(0);
+    let peak_memory_bytes = memory::peak_resident_bytes();
     Ok(StepRate {
         particles,
         steps: solver.steps(),
+        time: solver.time(),
         seconds,
-        particle_steps_per_second: (particles as u64 * solver.steps()) as f64 / seconds,
-        phase_seconds: after.minus(&before),
+        particle_steps_per_second: particle_steps / seconds,
+        phase_seconds: solver.timings().minus(&before),
         neighbor_list_builds: solver.neighbor_list_builds() - builds_before,
+        h_iterations_per_particle_step: h_iterations as f64 / particle_steps,
+        peak_memory_bytes,
+        bytes_per_particle: peak_memory_bytes
+            .zip(resident_before)
+            .map(|(peak, before)| peak.saturating_sub(before) as f64 / particles as f64),
     })
 }

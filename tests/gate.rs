@@ -46,6 +46,11 @@ fn sedov_effects() {
 }
 
 #[test]
+fn sedov3d() {
+    gate("sedov3d");
+}
+
+#[test]
 fn sedov_eta() {
     gate("sedov_eta");
 }

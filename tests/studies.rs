@@ -292,7 +292,7 @@ max_energy_error = 1e-3
     let outcome = sweep(&study, &dir.path().join("out"));
     assert_eq!(outcome.gate(), GateVerdict::NotGated);
     assert!(study::enforce_gate(&outcome).is_ok());
-    let page = markdown::report(std::slice::from_ref(&outcome), "test");
+    let page = markdown::report(std::slice::from_ref(&outcome), None, "test");
     assert!(page.contains("**Gate:** not gated"), "{page}");
     assert!(!page.contains("**Gate:** passes"), "{page}");
 }
@@ -432,7 +432,7 @@ fn a_variant_may_name_its_own_scene_and_each_variant_shows_its_cost() {
         .map(|c| c.variant.as_str())
         .collect();
     assert_eq!(largest, ["base", "other"]);
-    let page = markdown::report(std::slice::from_ref(&outcome), "test");
+    let page = markdown::report(std::slice::from_ref(&outcome), None, "test");
     assert!(
         page.contains("| phase | base s | base share | other s | other share |"),
         "{page}"
@@ -507,7 +507,7 @@ fn a_case_that_stops_is_reported_and_fails_the_gate() {
             .any(|f| f.contains("N=100: stopped: step 5")),
         "{failures:?}"
     );
-    let report = markdown::report(std::slice::from_ref(&outcome), "test");
+    let report = markdown::report(std::slice::from_ref(&outcome), None, "test");
     assert!(report.contains("# Hard cases"), "{report}");
     assert!(
         report.contains("| stops | cubic | 200 | stopped: step 5"),
@@ -542,7 +542,7 @@ fn a_scan_runs_each_variant_at_each_value_and_the_report_names_the_best() {
     );
     assert_eq!(study.variants[1].scene.kernel.eta, 1.6);
     let outcome = sweep(&study, &dir.path().join("out"));
-    let page = markdown::report(std::slice::from_ref(&outcome), "test");
+    let page = markdown::report(std::slice::from_ref(&outcome), None, "test");
     assert!(page.contains("**Scan of `kernel.eta`**"), "{page}");
     for base in ["cubic", "wendland_c2"] {
         let errors: Vec<f64> = ["1.2", "1.6"]

@@ -13,6 +13,7 @@ use blastsph::io;
 use blastsph::materials::{IdealGas, Jwl};
 use blastsph::output;
 use blastsph::report::markdown;
+use blastsph::report::performance::{self, BenchRun, Performance};
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, RunError};
 use blastsph::study::{self, Study, StudyOutcome, SweepOptions};
@@ -64,16 +65,17 @@ enum Command {
     /// Print an exact solution as CSV.
     #[command(subcommand)]
     Exact(ExactCommand),
-    /// Measure solver throughput (particle-steps per second) on a scene.
+    /// Measure solver throughput (particle-steps per second, the phases'
+    /// shares) and peak memory on a scene's run (the 2D Sedov blast by default).
     #[command(allow_negative_numbers = true)]
     Bench {
-        #[arg(default_value = "studies/bench_box2d.toml")]
+        #[arg(default_value = "studies/sedov.toml")]
         scene: PathBuf,
         #[arg(long)]
         particles: Option<usize>,
-        /// Steps to time after set-up.
-        #[arg(long, default_value_t = 20)]
-        steps: u64,
+        /// Steps to time after set-up, at least 1 (default: the whole run to the end time).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        steps: Option<u64>,
         #[command(flatten)]
         threads: Threads,
     },
@@ -334,13 +336,87 @@ fn main_job(full: bool) -> Result<()> {
         let quick = study.spec.long && !full;
         outcomes.push(sweep_study(study, quick, None, &revision)?);
     }
-    let report = markdown::report(&outcomes, &revision);
+    let performance = measure_performance()?;
+    let report = markdown::report(&outcomes, Some(&performance), &revision);
     io::write_atomic(Path::new("reports/REPORT.md"), report.as_bytes())?;
     println!("wrote reports/REPORT.md");
     for outcome in &outcomes {
         study::enforce_gate(outcome)?;
     }
     Ok(())
+}
+
+/// The performance section's measurements: the pair loops in this process,
+/// memory and thread scaling from `study bench` runs of their own (each in
+/// a fresh process, so that its peak memory is its own).
+fn measure_performance() -> Result<Performance> {
+    println!("performance: the pair loops, memory and threads");
+    let sedov = Path::new("studies/sedov.toml");
+    let pairs = performance::pair_timings(&load_scene(sedov, Some(18_000))?)?;
+    let box2d = Path::new("studies/bench_box2d.toml");
+    let box3d = Path::new("studies/bench_box3d.toml");
+    let mut memory = Vec::new();
+    for (scene, dim, counts) in [
+        (box2d, 2, [16_000, 64_000, 256_000]),
+        (box3d, 3, [32_768, 110_592, 262_144]),
+    ] {
+        for particles in counts {
+            memory.push(bench_process(scene, dim, particles, Some(3), None)?);
+        }
+    }
+    let mut threads = Vec::new();
+    for (scene, particles, steps) in [(box2d, 64_000, Some(20)), (sedov, 8000, None)] {
+        for count in [1, 2] {
+            threads.push(bench_process(scene, 2, particles, steps, Some(count))?);
+        }
+    }
+    Ok(Performance {
+        pairs,
+        memory,
+        threads,
+    })
+}
+
+/// `study bench` in a process of its own, its JSON read back.
+fn bench_process(
+    scene: &Path,
+    dim: usize,
+    particles: usize,
+    steps: Option<u64>,
+    threads: Option<usize>,
+) -> Result<BenchRun> {
+    let mut command = std::process::Command::new(std::env::current_exe()?);
+    command
+        .arg("bench")
+        .arg(scene)
+        .args(["--particles", &particles.to_string()]);
+    if let Some(steps) = steps {
+        command.args(["--steps", &steps.to_string()]);
+    }
+    if let Some(threads) = threads {
+        command.args(["--threads", &threads.to_string()]);
+    }
+    let output = command.output()?;
+    if !output.status.success() {
+        bail!(
+            "study bench {}: {}",
+            scene.display(),
+            String::from_utf8_lossy(&output.stderr).trim()
+        );
+    }
+    let rate: serde_json::Value = serde_json::from_slice(&output.stdout)
+        .with_context(|| format!("study bench {}: its output is not JSON", scene.display()))?;
+    let number = |key: &str| rate[key].as_f64();
+    Ok(BenchRun {
+        scene: scene.display().to_string(),
+        dim,
+        particles: number("particles").unwrap_or(0.0) as usize,
+        threads: threads.unwrap_or_else(rayon::current_num_threads),
+        steps: number("steps").unwrap_or(0.0) as u64,
+        particle_steps_per_second: number("particle_steps_per_second").unwrap_or(f64::NAN),
+        peak_memory_bytes: rate["peak_memory_bytes"].as_u64(),
+        bytes_per_particle: number("bytes_per_particle"),
+    })
 }
 
 /// One study's sweep with a progress bar on a terminal, then its plots.

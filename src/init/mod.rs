@@ -2,6 +2,7 @@
 //! default), on a square or hexagonal lattice or as a relaxed glass
 //! (`glass`), and the blast deposit.
 
+mod curve;
 pub mod glass;
 
 use crate::domain::Domain;
@@ -113,6 +114,8 @@ pub fn initial_particles<const D: usize>(
                 .expect("validated: the region's material exists") as u32
         })
         .collect();
+    let (lower, upper) = (&scene.domain.lower, &scene.domain.upper);
+    laid.sort_by_cached_key(|(x, ..)| curve::morton_key(&x.0, lower, upper));
     let (mut x, mut v, mut m, mut e, mut h) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut owner, mut material) = (Vec::new(), Vec::new());

@@ -1,5 +1,6 @@
 //! reports/REPORT.md: one page that links every plot and holds the tables.
 
+use super::performance::Performance;
 use super::plots::{self, PlotError};
 use super::{PlotLabel, Series};
 use crate::solver::PhaseTimings;
@@ -258,8 +259,13 @@ fn variant_names(outcome: &StudyOutcome) -> Vec<&str> {
     names
 }
 
-/// The report's Markdown for every study.
-pub fn report(outcomes: &[StudyOutcome], revision: &str) -> String {
+/// The report's Markdown for every study, and the performance section
+/// where `performance` was measured.
+pub fn report(
+    outcomes: &[StudyOutcome],
+    performance: Option<&Performance>,
+    revision: &str,
+) -> String {
     let mut page = String::new();
     let _ = writeln!(page, "# blastsph verification report\n");
     let _ = writeln!(
@@ -276,6 +282,9 @@ pub fn report(outcomes: &[StudyOutcome], revision: &str) -> String {
     }
     if !hard.is_empty() {
         hard_cases_section(&mut page, &hard);
+    }
+    if let Some(performance) = performance {
+        super::performance::section(&mut page, outcomes, performance);
     }
     page
 }

@@ -1,6 +1,8 @@
 //! What the studies show: plots (plotters, PNG and SVG) and the Markdown report.
 
 pub mod markdown;
+pub mod pair_ceiling;
+pub mod performance;
 pub mod plots;
 
 use crate::metrics::PowerLawFit;

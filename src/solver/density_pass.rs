@@ -13,7 +13,8 @@ use std::time::Instant;
 
 impl<const D: usize, E: Effect> Solver<D, E> {
     /// The density, smoothing length, Ω, pressure, sound speed and force
-    /// terms of the first `n` particles, in one pass. A support that
+    /// terms of the first `n` particles, in one pass, `elapsed` after the
+    /// evaluation before. A support that
     /// outgrows what the list covers (its own, or a mirror's) rebuilds the
     /// list wide enough for the largest h tried, and every particle solves
     /// again from where it got.
@@ -21,9 +22,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         &mut self,
         n: usize,
         mirror_sources: &[u32],
+        elapsed: f64,
     ) -> Result<(), Breakdown> {
         let kernel = self.config.kernel;
         let len = self.particles.len();
+        self.density_rate.resize(n, 0.0);
         let placeholder = ForceTerms {
             kernel: kernel.at(1.0),
             pressure: 0.0,
@@ -33,7 +36,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let mut rebuilds = 0;
         loop {
             let list = self.neighbors.as_ref().expect("built before the densities");
-            let (config, effects) = (&self.config, &self.effects);
+            let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
             let Particles {
                 x,
                 m,
@@ -68,8 +71,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         let masses = list.row(i, x, &config.domain).map(|(j, _, r)| (m[j], r));
                         density_sums(&kernel, m[i], masses, h)
                     };
+                    // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at set-up)
+                    let carried = if *rho > 0.0 {
+                        *h * (-elapsed * density_rate[i] / (D as f64 * *rho)).exp()
+                    } else {
+                        *h
+                    };
                     let solution = effects
-                        .solve_smoothing::<D>(m[i], config.eta, *h, &mut sums)
+                        .solve_smoothing::<D>(m[i], config.eta, carried, &mut sums)
                         .unwrap_or_else(|| {
                             let (rho, _) = sums(*h);
                             let state = DensityState {

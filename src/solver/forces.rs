@@ -30,62 +30,69 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             &mut signal[..n],
             &mut self.pair_sums[..n],
             &mut self.wall_acceleration[..n],
+            &mut self.density_rate[..n],
         )
             .into_par_iter()
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, (a_i, dedt_i, signal_i, sum, wall_i))| {
-                let p = particles;
-                let ForceTerms {
-                    kernel: kernel_i,
-                    pressure: pressure_i,
-                } = terms[i];
-                let (v_i, c_i, rho_i) = (p.v[i], p.c[i], p.rho[i]);
-                let mut a = Vector::zero();
-                let mut dedt = 0.0;
-                let mut signal = c_i;
-                let mut wall = Vector::zero();
-                for (j, dx, r) in interacting(list, &p.x, &p.h, domain, i) {
-                    if r == 0.0 {
-                        continue;
+            .for_each(
+                |(i, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
+                    let p = particles;
+                    let ForceTerms {
+                        kernel: kernel_i,
+                        pressure: pressure_i,
+                    } = terms[i];
+                    let (v_i, c_i, rho_i) = (p.v[i], p.c[i], p.rho[i]);
+                    let mut a = Vector::zero();
+                    let mut dedt = 0.0;
+                    let mut compression = 0.0;
+                    let mut signal = c_i;
+                    let mut wall = Vector::zero();
+                    for (j, dx, r) in interacting(list, &p.x, &p.h, domain, i) {
+                        if r == 0.0 {
+                            continue;
+                        }
+                        let unit = dx * (1.0 / r);
+                        let f_i = kernel_i.derivative(r);
+                        let f_j = terms[j].kernel.derivative(r);
+                        let w = (v_i - p.v[j]).dot(&unit);
+                        // (p/Ωρ²)_i ∇W_i + (p/Ωρ²)_j ∇W_j along the unit vector,
+                        // and for de/dt (p/Ωρ²)_i ∇W_i, before the effects' terms
+                        let mut force = PairForce {
+                            push: pressure_i * f_i + terms[j].pressure * f_j,
+                            heat: pressure_i * f_i,
+                            signal: c_i + p.c[j] - w.min(0.0),
+                        };
+                        let pair = Pair {
+                            i,
+                            j,
+                            c_i,
+                            rho_i,
+                            r,
+                            unit,
+                            kernel_i: &kernel_i,
+                            w,
+                            f_i,
+                            f_j,
+                            particles: p,
+                            mirror_sources,
+                        };
+                        effects.pair(&pair, &mut force, sum);
+                        signal = signal.max(force.signal);
+                        let push = unit * (p.m[j] * force.push);
+                        a -= push;
+                        if j >= n {
+                            wall -= push;
+                        }
+                        dedt += p.m[j] * force.heat * w;
+                        compression += p.m[j] * f_i * w;
                     }
-                    let unit = dx * (1.0 / r);
-                    let f_i = kernel_i.derivative(r);
-                    let f_j = terms[j].kernel.derivative(r);
-                    let w = (v_i - p.v[j]).dot(&unit);
-                    // (p/Ωρ²)_i ∇W_i + (p/Ωρ²)_j ∇W_j along the unit vector,
-                    // and for de/dt (p/Ωρ²)_i ∇W_i, before the effects' terms
-                    let mut force = PairForce {
-                        push: pressure_i * f_i + terms[j].pressure * f_j,
-                        heat: pressure_i * f_i,
-                        signal: c_i + p.c[j] - w.min(0.0),
-                    };
-                    let pair = Pair {
-                        i,
-                        j,
-                        c_i,
-                        rho_i,
-                        r,
-                        unit,
-                        kernel_i: &kernel_i,
-                        w,
-                        f_i,
-                        f_j,
-                        particles: p,
-                        mirror_sources,
-                    };
-                    effects.pair(&pair, &mut force, sum);
-                    signal = signal.max(force.signal);
-                    let push = unit * (p.m[j] * force.push);
-                    a -= push;
-                    if j >= n {
-                        wall -= push;
-                    }
-                    dedt += p.m[j] * force.heat * w;
-                }
-                (*a_i, *dedt_i, *signal_i) = (a, dedt + effects.heating(i, p, sum), signal);
-                *wall_i = wall;
-            });
+                    (*a_i, *dedt_i, *signal_i) = (a, dedt + effects.heating(i, p, sum), signal);
+                    *wall_i = wall;
+                    // dρ_i/dt = (1/Ω_i) Σ_j m_j v_ij·∇W_ij(h_i)
+                    *density_rate_i = compression / p.omega[i];
+                },
+            );
         (self.particles.a, self.particles.dedt, self.particles.signal) = (a, dedt, signal);
         for (i, &sum) in self.pair_sums.iter().enumerate() {
             self.effects.record_pairs(i, sum);

@@ -173,6 +173,11 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     force_terms: Vec<ForceTerms<D>>,
     /// Per particle, the h a density solve tried beyond its row (0 if none).
     outgrown: Vec<f64>,
+    /// Per particle, dρ/dt at the latest rate evaluation (force pass), and
+    /// that evaluation's time: the h solve starts from h carried along by
+    /// the continuity equation, so that it rarely needs a second iteration.
+    density_rate: Vec<f64>,
+    rates_time: f64,
     /// Per particle, what the effects summed over its pairs.
     pair_sums: Vec<E::PairSum>,
     /// Per particle, the acceleration the wall mirrors gave it (force pass).
@@ -212,6 +217,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             neighbor_list_builds: 0,
             force_terms: Vec::new(),
             outgrown: Vec::new(),
+            density_rate: Vec::new(),
+            rates_time: 0.0,
             pair_sums: Vec::new(),
             wall_acceleration: Vec::new(),
             wall_push_now: Default::default(),
@@ -420,6 +427,20 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         Ok(())
     }
 
+    /// Runs one pass of a rate evaluation again at the current state, for
+    /// benchmarks: the density pass (each h solved from its current value)
+    /// or the force pass. Wall mirrors are not made: a pass's cost, not a step.
+    pub fn rerun(&mut self, pass: Pass) -> Result<(), Breakdown> {
+        let n = self.particles.len();
+        match pass {
+            Pass::Density => self.solve_densities(n, &[], 0.0),
+            Pass::Forces => {
+                self.compute_forces(n, &[]);
+                Ok(())
+            }
+        }
+    }
+
     /// Pressure and sound speed of every particle from its ρ, e and what
     /// the effects add to its material state.
     fn update_eos(&mut self) {
@@ -449,12 +470,17 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let n = self.particles.len();
         let result = self
             .prepare_boundaries()
-            .and_then(|mirror_sources| self.rates_with_mirrors(n, &mirror_sources));
+            .and_then(|mirror_sources| self.rates_with_mirrors(t, n, &mirror_sources));
         self.particles.truncate(n);
         result
     }
 
-    fn rates_with_mirrors(&mut self, n: usize, mirror_sources: &[u32]) -> Result<(), Breakdown> {
+    fn rates_with_mirrors(
+        &mut self,
+        t: f64,
+        n: usize,
+        mirror_sources: &[u32],
+    ) -> Result<(), Breakdown> {
         let started = Instant::now();
         // Mirrors are made afresh each evaluation, so their rows cannot be kept.
         let kept = mirror_sources.is_empty() && self.neighbors_still_cover();
@@ -464,7 +490,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings.neighbors += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
-        self.solve_densities(n, mirror_sources)?;
+        self.solve_densities(n, mirror_sources, t - self.rates_time)?;
         self.particles.refresh_copies(n, mirror_sources);
         for (k, &source) in mirror_sources.iter().enumerate() {
             self.force_terms[n + k] = self.force_terms[source as usize];
@@ -473,6 +499,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
         let started = Instant::now();
         self.compute_forces(n, mirror_sources);
+        self.rates_time = t;
         self.wall_push_now = if mirror_sources.is_empty() {
             Default::default()
         } else {
@@ -481,6 +508,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings.forces += started.elapsed().as_secs_f64();
         Ok(())
     }
+}
+
+/// A pass of the rate evaluation, for [`Solver::rerun`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pass {
+    Density,
+    Forces,
 }
 
 /// A particle's kernel at its h and p/(Ωρ²): worked out once per particle

@@ -1,0 +1,120 @@
+//! What the solver does to be fast, checked by what it computes rather
+//! than by timing: particles stored along a space-filling curve, the h
+//! solve's first guess from the continuity equation, and what `study
+//! bench` reports.
+
+mod common;
+
+use blastsph::report::performance;
+use blastsph::simulation;
+
+/// Consecutive particles of a relaxed glass lie a few spacings apart (in
+/// the random order of the relaxation they would lie ~0.5 box apart).
+#[test]
+fn particles_are_stored_near_their_neighbours() {
+    let scene = common::scene("sedov.toml", 4000);
+    let solver = simulation::set_up::<2>(&scene).unwrap();
+    let x = &solver.particles().x;
+    let domain = solver.config().domain;
+    let steps: Vec<f64> = x
+        .windows(2)
+        .map(|pair| domain.separation(&pair[0], &pair[1]).norm())
+        .collect();
+    let spacing = (1.0 / x.len() as f64).sqrt();
+    let mean = steps.iter().sum::<f64>() / steps.len() as f64;
+    assert!(
+        mean < 2.0 * spacing,
+        "mean step {mean} at spacing {spacing}"
+    );
+}
+
+/// On the Sedov blast the h iteration converges mostly in one Newton step
+/// from h carried along by dρ/dt (from h itself it took 1.6 per step).
+#[test]
+fn the_h_solve_mostly_takes_one_iteration() {
+    let scene = common::scene("sedov.toml", 2000);
+    let rate = simulation::step_rate(&scene, None).unwrap();
+    assert_eq!(rate.time, scene.end_time);
+    assert!(
+        rate.h_iterations_per_particle_step < 1.3,
+        "{} Newton iterations per particle-step",
+        rate.h_iterations_per_particle_step
+    );
+}
+
+#[test]
+fn a_bench_counts_its_steps_and_memory() {
+    let scene = common::scene("bench_box2d.toml", 4096);
+    let rate = simulation::step_rate(&scene, Some(5)).unwrap();
+    assert_eq!((rate.particles, rate.steps), (4096, 5));
+    let expected = (4096 * 5) as f64 / rate.seconds;
+    assert!((rate.particle_steps_per_second - expected).abs() <= 1e-9 * expected);
+    assert!(rate.phase_seconds.total() <= rate.seconds * 1.01);
+    if let Some(bytes) = rate.bytes_per_particle {
+        // positions, velocities, the neighbour list's rows: at least a few
+        // hundred bytes, and not the megabytes a leak per particle would be
+        assert!(
+            (100.0..100_000.0).contains(&bytes),
+            "{bytes} bytes per particle"
+        );
+    }
+}
+
+#[test]
+fn the_pair_timings_measure_every_loop_on_the_same_pairs() {
+    let scene = common::scene("sedov.toml", 2000);
+    let timings = performance::pair_timings(&scene).unwrap();
+    assert_eq!(timings.particles, 2000);
+    // η = 1.2 in 2D: π (2.4)² ≈ 18 neighbours within 2h, more in the shell
+    assert!(
+        (15.0..30.0).contains(&timings.pairs_per_particle),
+        "{} pairs per particle",
+        timings.pairs_per_particle
+    );
+    for (name, ns) in [
+        ("bare scalar", timings.bare_scalar),
+        ("bare vectorised", timings.bare_vectorised),
+        ("force pass", timings.force_pass),
+        ("density pass", timings.density_pass),
+    ] {
+        assert!(ns > 0.0 && ns.is_finite(), "{name}: {ns} ns per pair");
+    }
+}
+
+#[test]
+fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_threads() {
+    let run = |threads, rate| performance::BenchRun {
+        scene: "studies/bench_box2d.toml".into(),
+        dim: 2,
+        particles: 64_000,
+        threads,
+        steps: 20,
+        particle_steps_per_second: rate,
+        peak_memory_bytes: Some(200_000_000),
+        bytes_per_particle: Some(3000.0),
+    };
+    let measured = performance::Performance {
+        pairs: performance::PairTimings {
+            scene: "sedov".into(),
+            particles: 18_000,
+            pairs_per_particle: 20.0,
+            bare_scalar: 8.0,
+            bare_vectorised: 2.0,
+            force_pass: 30.0,
+            density_pass: 10.0,
+        },
+        memory: vec![run(2, 1e6)],
+        threads: vec![run(1, 1e6), run(2, 1.8e6)],
+    };
+    let mut page = String::new();
+    performance::section(&mut page, &[], &measured);
+    for row in [
+        "| bare, vectorised (the ceiling) | 2.0 | 1.00 |",
+        "| bare, scalar | 8.0 | 4.00 |",
+        "| solver's force pass (every effect of the scene) | 30.0 | 15.00 |",
+        "| solver's density pass (h iterations included) | 10.0 | 5.00 |",
+        "| 1800000 (×1.80) | 200 | 3000 |",
+    ] {
+        assert!(page.contains(row), "no `{row}` in\n{page}");
+    }
+}
