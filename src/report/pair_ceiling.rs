@@ -245,8 +245,7 @@ impl PairProblem {
     }
 
     /// One row, `LANES` neighbours at a time; a short last block is padded
-    /// with copies of i itself at a distance of 3 h_i (outside the support:
-    /// no force).
+    /// with copies of i itself three supports away (no force).
     #[inline(always)]
     fn row_lanes(&self, i: usize) -> Rates {
         let row = &self.index[self.start[i]..self.start[i + 1]];
