@@ -409,13 +409,13 @@ impl Summary {
     }
 }
 
-/// The solver at t = 0 for `scene`, the mean initial particle spacing, and
-/// what the set-up warns of.
 /// The solver of `scene`, set up at t = 0 (what a benchmark steps).
 pub fn set_up<const D: usize>(scene: &Scene) -> Result<Solver<D>, RunError> {
     solver_for(scene).map(|(solver, ..)| solver)
 }
 
+/// The solver at t = 0 for `scene`, the mean initial particle spacing, and
+/// what the set-up warns of.
 fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<String>), RunError> {
     let breakdown = |breakdown| RunError::Breakdown {
         scene: scene.name.clone(),
