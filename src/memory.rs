@@ -34,10 +34,12 @@ mod tests {
 
     #[test]
     fn a_large_allocation_raises_the_peak() {
-        let (Some(before), true) = (resident_bytes(), reset_peak()) else {
+        if !reset_peak() {
             return; // not Linux: nothing to read
-        };
-        let block = vec![1u8; 64 << 20];
+        }
+        let before = resident_bytes().unwrap();
+        // written page by page and kept visible, so that it is not optimised away
+        let block = std::hint::black_box(vec![1u8; 64 << 20]);
         let peak = peak_resident_bytes().unwrap();
         assert!(
             peak >= before + (60 << 20),
