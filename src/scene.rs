@@ -5,7 +5,7 @@ use crate::domain::Boundary;
 use crate::effects::{Context, EffectsSpec};
 use crate::kernel::KernelKind;
 use crate::materials::{Explosive, MaterialSpec, MaterialState, Materials};
-use crate::solver::TimeStepControl;
+use crate::solver::{StepMode, TimeStepControl};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -450,6 +450,16 @@ impl Scene {
         }
         let materials = Materials::new(&self.materials)?;
         self.time_step.validate().map_err(within("time_step"))?;
+        if self.time_step.mode == StepMode::Individual
+            && self.domain.boundary.contains(&Boundary::Wall)
+        {
+            return fail(
+                "time_step.mode",
+                "individual steps need periodic or open boundaries: a wall's mirrors \
+                 are made for every particle at once"
+                    .into(),
+            );
+        }
         self.effects.validate(&Context {
             dim: self.dim,
             materials: &materials,

@@ -86,6 +86,10 @@ pub struct Summary {
     pub particles: usize,
     pub time: f64,
     pub steps: u64,
+    /// Σ over the steps of the particles each one stepped: `particles ×
+    /// steps` with a global step, fewer with individual ones.
+    #[serde(default)]
+    pub particle_steps: u64,
     /// `setup_seconds + solve_seconds`.
     pub wall_seconds: f64,
     /// Building the solver at t = 0: particles, glass (relaxed or read from
@@ -381,6 +385,7 @@ impl Summary {
             particles: n,
             time: solver.time(),
             steps: solver.steps(),
+            particle_steps: solver.particle_steps(),
             wall_seconds: 0.0,
             setup_seconds: 0.0,
             solve_seconds: 0.0,
@@ -542,7 +547,7 @@ fn step_rate_in<const D: usize>(scene: &Scene, steps: Option<u64>) -> Result<Ste
     }
     let seconds = started.elapsed().as_secs_f64();
     let particles = solver.particles().len();
-    let particle_steps = (particles as u64 * solver.steps()) as f64;
+    let particle_steps = solver.particle_steps() as f64;
     let h_iterations = solver.counters().get("adaptive_h").copied().unwrap_or(0);
     let peak_memory_bytes = memory::peak_resident_bytes();
     Ok(StepRate {

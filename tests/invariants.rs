@@ -10,7 +10,7 @@ use blastsph::output::snapshot_csv;
 use blastsph::particles::Particles;
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, RunOutcome};
-use blastsph::solver::Solver;
+use blastsph::solver::{Solver, StepMode};
 use blastsph::space::Vector;
 
 fn run(scene: &Scene) -> RunOutcome {
@@ -115,7 +115,7 @@ fn output_without_timings(outcome: &RunOutcome) -> (serde_json::Value, Vec<Vec<u
 /// The solver splits each parallel pass into tasks of 256 particles at
 /// least, so a run of N particles has about N/256 of them: the scenes here
 /// have 4096 (16 tasks a pass, shared by up to 3 threads), and stop early
-/// (about 2 s for the nine runs).
+/// (about 6 s for the twelve runs).
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let particles = 4096;
@@ -143,7 +143,13 @@ fn results_do_not_depend_on_the_thread_count() {
     let mut tnt = common::scene("tnt.toml", particles);
     tnt.end_time = 1e-6;
     tnt.output_times = vec![0.5e-6];
-    for (scene, min_steps) in [(perturbed, 30), (sod, 300), (tnt, 500)] {
+    // the 2D Sedov blast on individual steps: the hot centre on short
+    // steps, the cold gas woken as the shock reaches it
+    let mut blast = common::scene("sedov.toml", particles);
+    blast.end_time = 0.01;
+    blast.time_step.energy_tolerance = None;
+    blast.time_step.mode = StepMode::Individual;
+    for (scene, min_steps) in [(perturbed, 30), (sod, 300), (tnt, 500), (blast, 50)] {
         let output = |threads| {
             let outcome = simulation::with_threads(Some(threads), || run(&scene)).unwrap();
             assert_eq!(outcome.summary.particles, particles);

@@ -24,6 +24,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
             "solver",
             "snapshot",
             "io",
+            "memory",
         ],
     ),
     ("input", &["scene", "init"]),

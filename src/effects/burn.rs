@@ -16,7 +16,7 @@
 //! (over-driven at high N), and without the beta burn the stiff state alone
 //! lets compressed particles light late with a pressure spike.
 
-use super::{reacting_material, Context, Effect, EffectSpec};
+use super::{reacting_material, Context, Effect, EffectSpec, Evaluation};
 use crate::materials::detonation::{chapman_jouguet, CjState};
 use crate::materials::{Eos, Explosive, MaterialState};
 use crate::particles::{Particles, CHUNK};
@@ -202,8 +202,12 @@ impl Effect for Burn {
 
     /// The reaction advances once per evaluation, with the density of the
     /// one before (a retried density pass must not advance it twice).
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        let (front, explosive) = (self.front, self.material);
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
+        let (t, front, explosive) = (evaluation.t, self.front, self.material);
         let p = particles;
         let updates: u64 = (
             &mut self.fraction,

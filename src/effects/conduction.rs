@@ -6,7 +6,7 @@
 //! `alpha` bounds.
 
 use super::conduction_switch::{ConductionSwitch, ConductionSwitchSpec};
-use super::{Context, Effect, EffectSpec, Pair, PairForce};
+use super::{Context, Effect, EffectSpec, Evaluation, Pair, PairForce};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
@@ -88,8 +88,12 @@ impl Effect for Conduction {
         self.switch.start(particles);
     }
 
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        self.switch.before_density(t, particles);
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
+        self.switch.before_density(evaluation, particles);
     }
 
     #[inline]

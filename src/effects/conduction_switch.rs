@@ -9,7 +9,7 @@
 //! each pair equal and opposite.
 
 use super::switch::{relax, Bounds, Coefficients};
-use super::{Effect, Pair, PairForce};
+use super::{Effect, Evaluation, Pair, PairForce};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
@@ -71,14 +71,16 @@ impl Effect for ConductionSwitch {
         self.laplacian = vec![0.0; particles.len()];
     }
 
-    /// Advances every α_u over the time since the last force pass, with the ∇²u it measured.
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        let Some(dt) = self.coefficients.tick(t) else {
-            return;
-        };
+    /// Advances the evaluated particles' α_u over the time since their last
+    /// force pass, with the ∇²u it measured.
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
         let p = particles;
         let (bounds, decay, laplacian) = (self.bounds, self.decay, &self.laplacian);
-        self.coefficients.update(|i, alpha| {
+        self.coefficients.update(evaluation, |i, alpha, dt| {
             let source = p.h[i] * laplacian[i].abs() / p.e[i].max(0.0).sqrt();
             let source = if source.is_nan() { 0.0 } else { source };
             relax(alpha, dt, decay * p.c[i] / p.h[i], source, bounds)

@@ -16,11 +16,14 @@ mod registry;
 pub mod burn;
 pub mod conduction;
 pub mod conduction_switch;
+mod evaluation;
 pub mod kinetics;
 pub mod smoothing;
 pub mod switch;
 pub mod viscosity;
 pub mod viscosity_switch;
+
+pub use evaluation::Evaluation;
 
 use crate::density::DensityState;
 use crate::kernel::KernelAt;
@@ -170,9 +173,16 @@ pub trait Effect: Send + Sync {
     /// Set-up at t = 0: allocate the fields the effect owns.
     fn start<const D: usize>(&mut self, _particles: &Particles<D>) {}
 
-    /// At each evaluation at time `t`, before the density pass, with the
-    /// particles' state from the evaluation before (a pass of its own).
-    fn before_density<const D: usize>(&mut self, _t: f64, _particles: &Particles<D>) {}
+    /// At each evaluation, before the density pass, with the particles'
+    /// state from the evaluation before (a pass of its own). A quantity the
+    /// effect integrates in time advances for the particles the evaluation
+    /// evaluates, each over its own elapsed time.
+    fn before_density<const D: usize>(
+        &mut self,
+        _evaluation: &Evaluation,
+        _particles: &Particles<D>,
+    ) {
+    }
 
     /// Solves particle i's smoothing length with its density from `h`
     /// (`sums(h)` gives ρ and ∂ρ/∂h): the state and the iterations used, or
@@ -253,9 +263,13 @@ impl<E: Effect> Effect for Option<E> {
         }
     }
 
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
         if let Some(e) = self {
-            e.before_density(t, particles)
+            e.before_density(evaluation, particles)
         }
     }
 
@@ -334,9 +348,13 @@ impl<A: Effect, B: Effect> Effect for (A, B) {
         self.1.start(particles);
     }
 
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        self.0.before_density(t, particles);
-        self.1.before_density(t, particles);
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
+        self.0.before_density(evaluation, particles);
+        self.1.before_density(evaluation, particles);
     }
 
     fn solve_smoothing<const D: usize>(

@@ -1,9 +1,9 @@
 //! What the dissipation switches share: a coefficient per particle that
-//! relaxes toward a target between the evaluations of the rates, and the
-//! clock of those evaluations.
+//! relaxes toward a target between the evaluations of its rates.
 
 use rayon::prelude::*;
 
+use super::Evaluation;
 use crate::particles::CHUNK;
 
 /// The coefficient moves over [min, max].
@@ -48,14 +48,12 @@ pub fn relax(alpha: f64, dt: f64, decay_rate: f64, source: f64, bounds: Bounds) 
     (balance + (alpha - balance) * (-rate * dt).exp()).clamp(bounds.min, bounds.max)
 }
 
-/// The coefficients and the evaluation clock: each evaluation at time t
-/// first advances the coefficients over t − (the previous evaluation's t),
-/// with what the previous force pass measured.
+/// The coefficients: each evaluation first advances those of the particles
+/// it evaluates over the time since their previous one, with what the
+/// previous force pass measured.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Coefficients {
     pub alpha: Vec<f64>,
-    /// When the rates were last evaluated.
-    evaluated_at: Option<f64>,
 }
 
 impl Coefficients {
@@ -63,25 +61,25 @@ impl Coefficients {
     pub fn new(n: usize, bounds: Bounds) -> Self {
         Self {
             alpha: vec![bounds.min; n],
-            evaluated_at: None,
         }
     }
 
-    /// Moves the clock to the evaluation at `t`: the time since the last
-    /// one, or `None` at the first.
-    pub fn tick(&mut self, t: f64) -> Option<f64> {
-        let since = self.evaluated_at.map(|last| t - last);
-        self.evaluated_at = Some(t);
-        since
-    }
-
-    /// Sets each α_i to `update(i, α_i)`, in parallel.
-    pub fn update(&mut self, update: impl Fn(usize, f64) -> f64 + Sync) {
+    /// Sets α_i to `update(i, α_i, elapsed)` for each particle the
+    /// evaluation evaluates after an earlier one, in parallel.
+    pub fn update(
+        &mut self,
+        evaluation: &Evaluation,
+        update: impl Fn(usize, f64, f64) -> f64 + Sync,
+    ) {
         self.alpha
             .par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, alpha)| *alpha = update(i, *alpha));
+            .for_each(|(i, alpha)| {
+                if let Some(elapsed) = evaluation.elapsed(i) {
+                    *alpha = update(i, *alpha, elapsed);
+                }
+            });
     }
 
     /// ½ (α_i + α_j) of a pair (j the real particle behind a mirror).
@@ -119,11 +117,13 @@ mod tests {
     }
 
     #[test]
-    fn the_clock_gives_the_time_since_the_previous_evaluation() {
+    fn only_the_evaluated_particles_advance_each_over_its_own_time() {
         let mut coefficients = Coefficients::new(3, BOUNDS);
-        assert_eq!(coefficients.tick(0.0), None);
-        assert_eq!(coefficients.tick(0.25), Some(0.25));
-        assert_eq!(coefficients.tick(0.75), Some(0.5));
+        let add_elapsed = |_: usize, alpha: f64, elapsed: f64| alpha + elapsed;
+        coefficients.update(&Evaluation::all(0.0, None), add_elapsed);
         assert_eq!(coefficients.alpha, vec![0.1; 3]);
+        let evaluation = Evaluation::each(1.0, &[true, false, true], &[0.5, 0.0, 0.75]);
+        coefficients.update(&evaluation, add_elapsed);
+        assert_eq!(coefficients.alpha, vec![0.6, 0.1, 0.35]);
     }
 }

@@ -6,7 +6,7 @@
 //! (`viscosity_switch`) α is a coefficient per particle that `alpha` bounds.
 
 use super::viscosity_switch::{FlowSum, ViscositySwitch, ViscositySwitchSpec};
-use super::{Context, Effect, EffectSpec, Pair, PairForce};
+use super::{Context, Effect, EffectSpec, Evaluation, Pair, PairForce};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
@@ -80,8 +80,12 @@ impl Effect for Viscosity {
         self.switch.start(particles);
     }
 
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        self.switch.before_density(t, particles);
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
+        self.switch.before_density(evaluation, particles);
     }
 
     #[inline]

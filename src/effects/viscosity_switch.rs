@@ -23,7 +23,7 @@
 //!   force passes.
 
 use super::switch::{relax, Bounds, Coefficients};
-use super::{Effect, Pair};
+use super::{Effect, Evaluation, Pair};
 use crate::kernel::SUPPORT;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
@@ -80,7 +80,7 @@ impl ViscositySwitchSpec {
             dim: 0,
             flow: Vec::new(),
             flow_before: Vec::new(),
-            interval_before: None,
+            interval_before: Vec::new(),
         }
     }
 }
@@ -103,8 +103,9 @@ pub struct ViscositySwitch {
     flow: Vec<Flow>,
     /// The one before, for d(∇·v)/dt.
     flow_before: Vec<Flow>,
-    /// The time between the force passes of `flow_before` and `flow`.
-    interval_before: Option<f64>,
+    /// Per particle, the time between its force passes of `flow_before`
+    /// and `flow` (`None` before it has had two).
+    interval_before: Vec<Option<f64>>,
 }
 
 /// A particle's flow as its force pass measured it.
@@ -147,7 +148,7 @@ impl ViscositySwitch {
                 self.bounds,
             ),
             Rule::CullenDehnen => {
-                let convergence_rate = self.interval_before.map_or(0.0, |interval| {
+                let convergence_rate = self.interval_before[i].map_or(0.0, |interval| {
                     (-(flow.divergence - self.flow_before[i].divergence) / interval).max(0.0)
                 });
                 let limited = (2.0 * (1.0 - flow.sign_weight).powi(4) * flow.divergence).powi(2);
@@ -193,19 +194,31 @@ impl Effect for ViscositySwitch {
         self.dim = D;
         self.flow = vec![Flow::default(); n];
         self.flow_before = self.flow.clone();
-        self.interval_before = None;
+        self.interval_before = vec![None; n];
     }
 
-    /// Advances every α over the time since the last force pass, with what it measured.
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        let Some(dt) = self.coefficients.tick(t) else {
-            return;
-        };
+    /// Advances the evaluated particles' α over the time since their last
+    /// force pass, with what it measured.
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
         let mut coefficients = std::mem::take(&mut self.coefficients);
-        coefficients.update(|i, alpha| self.advance(i, alpha, dt, particles.h[i], particles.c[i]));
+        coefficients.update(evaluation, |i, alpha, dt| {
+            self.advance(i, alpha, dt, particles.h[i], particles.c[i])
+        });
         self.coefficients = coefficients;
-        self.flow_before.copy_from_slice(&self.flow);
-        self.interval_before = Some(dt);
+        for (i, (before, interval)) in self
+            .flow_before
+            .iter_mut()
+            .zip(&mut self.interval_before)
+            .enumerate()
+        {
+            if let Some(dt) = evaluation.elapsed(i) {
+                (*before, *interval) = (self.flow[i], Some(dt));
+            }
+        }
     }
 
     #[inline]

@@ -2,6 +2,7 @@
 //! whose state is not physical breaks the run, and the step is the minimum
 //! over the particles of the Courant, force, energy and effect criteria.
 
+use super::time_bins::evaluates;
 use super::Solver;
 use crate::effects::{Effect, Fault};
 use crate::particles::CHUNK;
@@ -26,34 +27,25 @@ pub struct Breakdown {
 }
 
 impl<const D: usize, E: Effect> Solver<D, E> {
-    /// Checks every particle's state (the lowest-indexed fault breaks the
-    /// run) and returns the largest stable time step and the particle that sets it.
+    /// Checks the state of every particle the latest evaluation evaluated
+    /// (the lowest-indexed fault breaks the run) and returns the largest
+    /// stable time step among them and the particle that sets it.
     pub(super) fn audit(&self) -> Result<(f64, usize), Breakdown> {
-        let control = self.config.time_step;
         let p = &self.particles;
+        let active = self.bins.as_ref().map(|bins| &bins.active[..]);
         let (first_fault, (dt, limiting)) = (0..p.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(|i| {
+                if !evaluates(active, i) {
+                    return (usize::MAX, (f64::INFINITY, usize::MAX));
+                }
                 let fault = if self.fault(i).is_some() {
                     i
                 } else {
                     usize::MAX
                 };
-                let mut dt = control.courant * p.h[i] / p.signal[i];
-                let a = p.a[i].norm();
-                if a > 0.0 {
-                    dt = dt.min(control.force * (p.h[i] / a).sqrt());
-                }
-                if p.dedt[i] < 0.0 {
-                    dt = dt.min(control.energy * p.e[i] / -p.dedt[i]);
-                }
-                // not `min`, which would turn a NaN step into the effect's ∞
-                let effect_dt = self.effects.time_step(i, p);
-                if effect_dt < dt {
-                    dt = effect_dt;
-                }
-                (fault, (dt, i))
+                (fault, (self.allowed_step(i), i))
             })
             .reduce(
                 // NaN sorts after every number, so a NaN step stays visible
@@ -84,6 +76,27 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             ));
         }
         Ok((dt, limiting))
+    }
+
+    /// The largest step particle i may take by the Courant, force, energy
+    /// and effects' criteria.
+    pub(super) fn allowed_step(&self, i: usize) -> f64 {
+        let control = self.config.time_step;
+        let p = &self.particles;
+        let mut dt = control.courant * p.h[i] / p.signal[i];
+        let a = p.a[i].norm();
+        if a > 0.0 {
+            dt = dt.min(control.force * (p.h[i] / a).sqrt());
+        }
+        if p.dedt[i] < 0.0 {
+            dt = dt.min(control.energy * p.e[i] / -p.dedt[i]);
+        }
+        // not `min`, which would turn a NaN step into the effect's ∞
+        let effect_dt = self.effects.time_step(i, p);
+        if effect_dt < dt {
+            dt = effect_dt;
+        }
+        dt
     }
 
     /// The first quantity of particle i (if it exists) that is not physical.

@@ -2,27 +2,27 @@
 //! together by an effect that adapts h, or at fixed h), the pressure and
 //! sound speed of its material, and the terms of the force pass.
 
+use super::time_bins::evaluates;
 use super::{Breakdown, ForceTerms, Solver, H_GROWTH, MAX_REBUILDS};
 use crate::density::{density_sums, DensityState};
 use crate::effects::{Effect, Fault};
 use crate::kernel::SUPPORT;
-use crate::materials::MaterialState;
 use crate::particles::{Particles, CHUNK};
 use rayon::prelude::*;
 use std::time::Instant;
 
 impl<const D: usize, E: Effect> Solver<D, E> {
     /// The density, smoothing length, Ω, pressure, sound speed and force
-    /// terms of the first `n` particles, in one pass, `elapsed` after the
-    /// evaluation before. A support that
-    /// outgrows what the list covers (its own, or a mirror's) rebuilds the
-    /// list wide enough for the largest h tried, and every particle solves
-    /// again from where it got.
+    /// terms of those of the first `n` particles the evaluation evaluates,
+    /// in one pass, at time `t` (`None`: h solved from where it is). A
+    /// support that outgrows what the list covers (its own, or a mirror's)
+    /// rebuilds the list wide enough for the largest h tried, and every
+    /// particle solves again from where it got.
     pub(super) fn solve_densities(
         &mut self,
         n: usize,
         mirror_sources: &[u32],
-        elapsed: f64,
+        t: Option<f64>,
     ) -> Result<(), Breakdown> {
         let kernel = self.config.kernel;
         let len = self.particles.len();
@@ -37,6 +37,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         loop {
             let list = self.neighbors.as_ref().expect("built before the densities");
             let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
+            let active = self.bins.as_ref().map(|bins| &bins.active[..]);
+            // the time since each particle's latest evaluation
+            let elapsed = |i: usize| match (t, &self.bins) {
+                (None, _) => 0.0,
+                (Some(t), Some(bins)) => t - bins.evaluated_at[i],
+                (Some(t), None) => t - self.rates_time.unwrap_or(t),
+            };
             let Particles {
                 x,
                 m,
@@ -63,6 +70,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 .enumerate()
                 .with_min_len(CHUNK)
                 .map(|(i, (h, rho, omega, p, c, terms, outgrown))| {
+                    if !evaluates(active, i) {
+                        *outgrown = 0.0;
+                        return DensityStatus::default();
+                    }
                     let mut tried: f64 = 0.0;
                     let mut sums = |h: f64| {
                         if SUPPORT * h > list.radius(i) {
@@ -73,7 +84,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     };
                     // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at set-up)
                     let carried = if *rho > 0.0 {
-                        *h * (-elapsed * density_rate[i] / (D as f64 * *rho)).exp()
+                        *h * (-elapsed(i) * density_rate[i] / (D as f64 * *rho)).exp()
                     } else {
                         *h
                     };
@@ -93,14 +104,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         _ if tried > 0.0 => DensityStatus::OUTGROWN,
                         Some((state, iterations)) => {
                             (*h, *rho, *omega) = (state.h, state.rho, state.omega);
-                            let mut local = MaterialState::new(*rho, e[i]);
-                            effects.material_state(i, material[i], &mut local);
-                            let eos = config.materials.evaluate(material[i] as usize, &local);
+                            let eos;
+                            (eos, *terms) =
+                                ForceTerms::of(config, effects, i, material[i], state, e[i]);
                             (*p, *c) = (eos.p, eos.c);
-                            *terms = ForceTerms {
-                                kernel: kernel.at(*h),
-                                pressure: *p / (*omega * *rho * *rho),
-                            };
                             DensityStatus {
                                 iterations,
                                 // an EOS that found no state (e.g. no phase

@@ -1,6 +1,7 @@
 //! The force pass: accelerations, energy rates and signal speeds of grad-h
 //! SPH, each pair's pressure terms and whatever the effects add to them.
 
+use super::time_bins::evaluates;
 use super::{ForceTerms, Solver};
 use crate::domain::Domain;
 use crate::effects::{Effect, Pair, PairForce};
@@ -15,6 +16,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     pub(super) fn compute_forces(&mut self, n: usize, mirror_sources: &[u32]) {
         let list = self.neighbors.as_ref().expect("built with the densities");
         let (domain, effects, terms) = (&self.config.domain, &self.effects, &self.force_terms);
+        let active = self.bins.as_ref().map(|bins| &bins.active[..]);
         self.pair_sums.clear();
         self.pair_sums.resize(n, E::PairSum::default());
         self.wall_acceleration.resize(n, Vector::zero());
@@ -37,6 +39,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .with_min_len(CHUNK)
             .for_each(
                 |(i, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
+                    if !evaluates(active, i) {
+                        return;
+                    }
                     let p = particles;
                     let ForceTerms {
                         kernel: kernel_i,
@@ -95,13 +100,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             );
         (self.particles.a, self.particles.dedt, self.particles.signal) = (a, dedt, signal);
         for (i, &sum) in self.pair_sums.iter().enumerate() {
-            self.effects.record_pairs(i, sum);
+            if evaluates(active, i) {
+                self.effects.record_pairs(i, sum);
+            }
         }
     }
 }
 
 /// The particles j that interact with i, r < 2 max(h_i, h_j), with x_i − x_j and r.
-fn interacting<'a, const D: usize>(
+pub(super) fn interacting<'a, const D: usize>(
     list: &'a NeighborList<D>,
     x: &'a [Vector<D>],
     h: &'a [f64],

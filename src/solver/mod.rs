@@ -14,14 +14,16 @@ mod density_pass;
 mod energy_control;
 mod forces;
 mod ledger;
+mod time_bins;
 
 pub use audit::Breakdown;
 pub use ledger::Ledger;
 
+use crate::density::DensityState;
 use crate::domain::Domain;
-use crate::effects::{Effect, Fault, Registered};
+use crate::effects::{Effect, Evaluation, Fault, Registered};
 use crate::kernel::{Kernel, KernelAt};
-use crate::materials::{MaterialState, Materials};
+use crate::materials::{EosOutput, MaterialState, Materials};
 use crate::neighbor_list::NeighborList;
 use crate::particles::{Particles, CHUNK};
 use crate::space::Vector;
@@ -62,9 +64,32 @@ pub struct TimeStepControl {
     pub max_wall_seconds: Option<f64>,
     /// The largest relative change of the total energy one step may make:
     /// the steps after one that made more are shortened (`energy_control`).
-    /// Only for scenes whose energy is conserved (no sources, no inflow).
+    /// Only for scenes whose energy is conserved (no sources, no inflow),
+    /// with a global step (between individual steps the total holds the
+    /// predicted states of the particles not stepped).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub energy_tolerance: Option<f64>,
+    /// One step for all particles, or each its own (`time_bins`).
+    #[serde(default, skip_serializing_if = "StepMode::is_global")]
+    pub mode: StepMode,
+}
+
+/// `time_step.mode`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepMode {
+    /// Every particle takes the smallest particle's step.
+    #[default]
+    Global,
+    /// Each particle takes a power-of-two fraction of the interval that
+    /// its own criteria allow, within a factor 2 of its neighbours'.
+    Individual,
+}
+
+impl StepMode {
+    fn is_global(&self) -> bool {
+        *self == Self::Global
+    }
 }
 
 fn default_force_factor() -> f64 {
@@ -94,6 +119,14 @@ impl TimeStepControl {
             return Err((
                 "energy_tolerance".into(),
                 format!("must lie in (0, 1) (got {tolerance})"),
+            ));
+        }
+        if self.energy_tolerance.is_some() && self.mode == StepMode::Individual {
+            return Err((
+                "energy_tolerance".into(),
+                "needs mode = \"global\": between individual steps the total energy \
+                 holds the predicted states of the particles not stepped"
+                    .into(),
             ));
         }
         if let Some(seconds) = self
@@ -155,6 +188,8 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     particles: Particles<D>,
     time: f64,
     steps: u64,
+    /// Σ over the steps of the particles each evaluated.
+    particle_steps: u64,
     dt_next: f64,
     /// The particle whose criteria set `dt_next`.
     dt_limiting: usize,
@@ -174,10 +209,14 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     /// Per particle, the h a density solve tried beyond its row (0 if none).
     outgrown: Vec<f64>,
     /// Per particle, dρ/dt at the latest rate evaluation (force pass), and
-    /// that evaluation's time: the h solve starts from h carried along by
-    /// the continuity equation, so that it rarely needs a second iteration.
+    /// (with a global step) that evaluation's time: the h solve starts from
+    /// h carried along by the continuity equation, so that it rarely needs
+    /// a second iteration.
     density_rate: Vec<f64>,
-    rates_time: f64,
+    rates_time: Option<f64>,
+    /// Each particle's place on the timeline, with individual steps (from
+    /// the first step on).
+    bins: Option<time_bins::TimeBins>,
     /// Per particle, what the effects summed over its pairs.
     pair_sums: Vec<E::PairSum>,
     /// Per particle, the acceleration the wall mirrors gave it (force pass).
@@ -206,6 +245,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             particles,
             time: 0.0,
             steps: 0,
+            particle_steps: 0,
             dt_next: 0.0,
             dt_limiting: 0,
             started: Instant::now(),
@@ -218,7 +258,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             force_terms: Vec::new(),
             outgrown: Vec::new(),
             density_rate: Vec::new(),
-            rates_time: 0.0,
+            rates_time: None,
+            bins: None,
             pair_sums: Vec::new(),
             wall_acceleration: Vec::new(),
             wall_push_now: Default::default(),
@@ -240,8 +281,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.time
     }
 
+    /// The steps taken: with individual steps, those of any particle.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// Σ over the steps of the particles each one evaluated (N a step with
+    /// a global step).
+    pub fn particle_steps(&self) -> u64 {
+        self.particle_steps
     }
 
     pub fn timings(&self) -> PhaseTimings {
@@ -345,10 +393,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 
     /// One step of the stable size, shortened so as to land on `t_stop`
-    /// without leaving a sliver of a step before it. Afterwards p and c are
+    /// without leaving a sliver of a step before it (with individual steps:
+    /// a step of the particles whose steps end first, on the interval toward
+    /// `t_stop` begun when the one before ended). Afterwards p and c are
     /// those of the rate evaluation (at the predicted energies); each step
     /// needs them only there, so the corrector does not pay for an EOS call.
     pub fn step_toward(&mut self, t_stop: f64) -> Result<(), Breakdown> {
+        if self.config.time_step.mode == StepMode::Individual {
+            return self.step_individually(t_stop);
+        }
         let remaining = t_stop - self.time;
         if self.dt_next >= remaining * (1.0 - 1e-12) {
             self.step(remaining)?;
@@ -394,23 +447,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.ledger.book(dt, push_before, self.wall_push_now);
 
         let started = Instant::now();
-        let p = &mut self.particles;
-        (
-            &mut p.v,
-            &p.a,
-            &mut p.e,
-            &p.dedt,
-            &self.v_half,
-            &self.e_half,
-        )
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .for_each(|(v, a, e, dedt, v_half, e_half)| {
-                *v = *v_half + *a * (0.5 * dt);
-                *e = *e_half + *dedt * (0.5 * dt);
-            });
+        close_steps(&mut self.particles, &self.v_half, &self.e_half, |_| {
+            Some(dt)
+        });
         self.time += dt;
         self.steps += 1;
+        self.particle_steps += self.particles.len() as u64;
         self.record_extremes();
         let energy = self
             .energy_control
@@ -429,11 +471,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
     /// Runs one pass of a rate evaluation again at the current state, for
     /// benchmarks: the density pass (each h solved from its current value)
-    /// or the force pass. Wall mirrors are not made: a pass's cost, not a step.
+    /// or the force pass, of the particles the latest evaluation evaluated.
+    /// Wall mirrors are not made: a pass's cost, not a step.
     pub fn rerun(&mut self, pass: Pass) -> Result<(), Breakdown> {
         let n = self.particles.len();
         match pass {
-            Pass::Density => self.solve_densities(n, &[], 0.0),
+            Pass::Density => self.solve_densities(n, &[], None),
             Pass::Forces => {
                 self.compute_forces(n, &[]);
                 Ok(())
@@ -464,8 +507,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// its outcome.
     fn compute_rates(&mut self, t: f64) -> Result<(), Breakdown> {
         let started = Instant::now();
-        self.effects.before_density(t, &self.particles);
+        let evaluation = match &self.bins {
+            Some(bins) => Evaluation::each(t, &bins.active, &bins.evaluated_at),
+            None => Evaluation::all(t, self.rates_time),
+        };
+        self.effects.before_density(&evaluation, &self.particles);
         self.timings.effects += started.elapsed().as_secs_f64();
+        let started = Instant::now();
+        self.predict_inactive(t);
+        self.timings.density += started.elapsed().as_secs_f64();
 
         let n = self.particles.len();
         let result = self
@@ -490,7 +540,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings.neighbors += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
-        self.solve_densities(n, mirror_sources, t - self.rates_time)?;
+        self.solve_densities(n, mirror_sources, Some(t))?;
         self.particles.refresh_copies(n, mirror_sources);
         for (k, &source) in mirror_sources.iter().enumerate() {
             self.force_terms[n + k] = self.force_terms[source as usize];
@@ -499,7 +549,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
         let started = Instant::now();
         self.compute_forces(n, mirror_sources);
-        self.rates_time = t;
+        self.rates_time = Some(t);
         self.wall_push_now = if mirror_sources.is_empty() {
             Default::default()
         } else {
@@ -508,6 +558,31 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings.forces += started.elapsed().as_secs_f64();
         Ok(())
     }
+}
+
+/// The closing half kicks of the particles whose step ends now, `step(i)`
+/// long (`None`: particle i's does not end): v and e at the step's end
+/// from the half-step values and the new rates. Returns how many closed.
+fn close_steps<const D: usize>(
+    particles: &mut Particles<D>,
+    v_half: &[Vector<D>],
+    e_half: &[f64],
+    step: impl Fn(usize) -> Option<f64> + Sync,
+) -> u64 {
+    let p = particles;
+    (&mut p.v, &p.a, &mut p.e, &p.dedt, v_half, e_half)
+        .into_par_iter()
+        .enumerate()
+        .with_min_len(CHUNK)
+        .map(|(i, (v, a, e, dedt, v_half, e_half))| match step(i) {
+            Some(dt) => {
+                *v = *v_half + *a * (0.5 * dt);
+                *e = *e_half + *dedt * (0.5 * dt);
+                1
+            }
+            None => 0,
+        })
+        .sum()
 }
 
 /// A pass of the rate evaluation, for [`Solver::rerun`].
@@ -523,6 +598,28 @@ pub enum Pass {
 struct ForceTerms<const D: usize> {
     kernel: KernelAt<D>,
     pressure: f64,
+}
+
+impl<const D: usize> ForceTerms<D> {
+    /// Particle i's pressure and sound speed from its EOS at its density
+    /// state and energy `e`, and its terms for the force pass.
+    fn of<E: Effect>(
+        config: &SolverConfig<D>,
+        effects: &E,
+        i: usize,
+        material: u32,
+        state: DensityState,
+        e: f64,
+    ) -> (EosOutput, Self) {
+        let mut local = MaterialState::new(state.rho, e);
+        effects.material_state(i, material, &mut local);
+        let eos = config.materials.evaluate(material as usize, &local);
+        let terms = Self {
+            kernel: config.kernel.at(state.h),
+            pressure: eos.p / (state.omega * state.rho * state.rho),
+        };
+        (eos, terms)
+    }
 }
 
 #[cfg(test)]
@@ -570,6 +667,7 @@ mod tests {
                 max_steps: None,
                 max_wall_seconds: None,
                 energy_tolerance: None,
+                mode: StepMode::Global,
             },
         };
         let particles = Particles::new(

@@ -8,7 +8,7 @@ use blastsph::kernel::{Kernel, KernelKind};
 use blastsph::materials::{Eos, IdealGas, MaterialSpec, Materials};
 use blastsph::particles::Particles;
 use blastsph::scene::Scene;
-use blastsph::solver::{SolverConfig, TimeStepControl};
+use blastsph::solver::{SolverConfig, StepMode, TimeStepControl};
 use blastsph::space::Vector;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +47,7 @@ pub fn open_line(length: f64, materials: Materials) -> SolverConfig<1> {
             max_steps: None,
             max_wall_seconds: None,
             energy_tolerance: None,
+            mode: StepMode::Global,
         },
     }
 }

@@ -22,7 +22,7 @@ pub mod mass_action;
 pub mod mechanism;
 pub mod one_step;
 
-use super::{reacting_material, Context, Effect, EffectSpec, Fault, FileError};
+use super::{reacting_material, Context, Effect, EffectSpec, Evaluation, Fault, FileError};
 use crate::materials::{Eos, Explosive, MaterialState, Materials};
 use crate::particles::{Particles, CHUNK};
 use integrator::{integrate, Substeps};
@@ -184,7 +184,6 @@ impl EffectSpec for KineticsSpec {
             material: material as u32,
             species: mechanism.species.iter().map(|s| s.name.clone()).collect(),
             tolerance: self.tolerance,
-            time: 0.0,
             composition: Vec::new(),
             substeps: Substeps::default(),
         }
@@ -209,8 +208,6 @@ pub struct Kinetics {
     material: u32,
     species: Vec<String>,
     tolerance: f64,
-    /// The time the compositions are at.
-    time: f64,
     /// Y_k of particle i at i × species + k (zero for other materials).
     composition: Vec<f64>,
     substeps: Substeps,
@@ -312,12 +309,11 @@ impl Effect for Kinetics {
         }
     }
 
-    fn before_density<const D: usize>(&mut self, t: f64, particles: &Particles<D>) {
-        let duration = t - self.time;
-        self.time = t;
-        if duration <= 0.0 {
-            return;
-        }
+    fn before_density<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
         let mut composition = std::mem::take(&mut self.composition);
         let this = &*self;
         let p = particles;
@@ -328,12 +324,13 @@ impl Effect for Kinetics {
             &p.material,
         )
             .into_par_iter()
+            .enumerate()
             .with_min_len(CHUNK)
-            .map(|(y, &rho, &e, &id)| {
-                if id != this.material {
-                    return Substeps::default();
+            .map(|(i, (y, &rho, &e, &id))| match evaluation.elapsed(i) {
+                Some(duration) if id == this.material && duration > 0.0 => {
+                    this.react_at(y, duration, rho, e, this.tolerance)
                 }
-                this.react_at(y, duration, rho, e, this.tolerance)
+                _ => Substeps::default(),
             })
             .reduce(Substeps::default, |a, b| a + b);
         self.composition = composition;

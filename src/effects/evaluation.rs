@@ -1,0 +1,71 @@
+//! A rate evaluation as the effects see it before the density pass: its
+//! time, the particles it evaluates and how long since each one's previous
+//! evaluation. With a global step every particle is evaluated at once; with
+//! individual steps only those whose step ends now, each after its own step.
+
+/// When and for whom the rates are evaluated.
+#[derive(Clone, Copy, Debug)]
+pub struct Evaluation<'a> {
+    pub t: f64,
+    since: Since<'a>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Since<'a> {
+    /// Every particle, evaluated before at this time (`None`: this is the first).
+    All(Option<f64>),
+    /// The particles marked active, each evaluated before at its own time.
+    Each {
+        active: &'a [bool],
+        evaluated_at: &'a [f64],
+    },
+}
+
+impl<'a> Evaluation<'a> {
+    /// Every particle at `t`, the previous evaluation at `previous`.
+    pub fn all(t: f64, previous: Option<f64>) -> Self {
+        Self {
+            t,
+            since: Since::All(previous),
+        }
+    }
+
+    /// The particles marked `active` at `t`, particle i evaluated before at `evaluated_at[i]`.
+    pub fn each(t: f64, active: &'a [bool], evaluated_at: &'a [f64]) -> Self {
+        Self {
+            t,
+            since: Since::Each {
+                active,
+                evaluated_at,
+            },
+        }
+    }
+
+    /// The time since particle i's previous evaluation, if this one
+    /// evaluates it and it was evaluated before.
+    #[inline]
+    pub fn elapsed(&self, i: usize) -> Option<f64> {
+        match self.since {
+            Since::All(previous) => previous.map(|previous| self.t - previous),
+            Since::Each {
+                active,
+                evaluated_at,
+            } => active[i].then(|| self.t - evaluated_at[i]),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_particle_counts_from_its_own_previous_evaluation() {
+        let all = Evaluation::all(0.75, Some(0.25));
+        assert_eq!((all.elapsed(0), all.elapsed(7)), (Some(0.5), Some(0.5)));
+        assert_eq!(Evaluation::all(0.0, None).elapsed(0), None);
+        let each = Evaluation::each(1.0, &[true, false, true], &[0.5, 0.75, 0.875]);
+        let elapsed: Vec<_> = (0..3).map(|i| each.elapsed(i)).collect();
+        assert_eq!(elapsed, [Some(0.5), None, Some(0.125)]);
+    }
+}

@@ -1,0 +1,423 @@
+//! Individual time steps (`time_step.mode = "individual"`): each particle
+//! steps on its own power-of-two fraction of the interval to the next stop
+//! (block steps), kicked at the ends of its own steps and drifted whenever
+//! any particle steps. The rates are evaluated only for the particles whose
+//! step ends; the others enter those sums with their state predicted along
+//! their current step: positions drifted, v and e from their last kick and
+//! rates, ρ and h carried by the continuity equation, p and c from their EOS.
+//!
+//! No particle's step is more than 2^`LEVEL_GAP` = 2 times a neighbour's
+//! (Saitoh & Makino 2009, ApJ 697, L99): a step is chosen no longer than
+//! that, and a particle on a long step whose neighbour has just taken a far
+//! shorter one is woken, its step cut to end at the next point of the
+//! shorter bin, so that a shock reaching cold gas finds it ready. The kick
+//! of a cut step is corrected to the step's new length (Durier & Dalla
+//! Vecchia 2012, MNRAS 419, 465), so that each particle's kicks add up to
+//! the time it stepped: without that a woken particle gains or loses the
+//! energy of the kick it no longer gets.
+//!
+//! Time is counted in ticks of the interval, 2^`DEPTH` of them: a step of
+//! level L lasts 2^(DEPTH − L) ticks and starts on a multiple of that, so
+//! the bins nest and every particle lands on the stop. Each choice reads
+//! only the particle's own state and its neighbours' levels (maxima), so
+//! the steps do not depend on the thread count.
+
+use super::forces::interacting;
+use super::{close_steps, Breakdown, ForceTerms, Solver};
+use crate::density::DensityState;
+use crate::effects::{Effect, Fault};
+use crate::particles::CHUNK;
+use crate::space::Vector;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU8, Ordering};
+use std::time::Instant;
+
+/// An interval has 2^DEPTH ticks: the shortest step is 2^-DEPTH of it.
+const DEPTH: u32 = 40;
+const TICKS: u64 = 1 << DEPTH;
+
+/// A particle's level is at least its neighbours' less this: its step is
+/// at most 2^LEVEL_GAP times theirs. Measured on the 2D Sedov blast at 8000
+/// particles: a factor 2 gives L1(ρ) 0.153 and an energy error 7.9e-3 for
+/// 1.90 s, a factor 4 gives 0.164 and 1.2e-2 for 1.94 s (a global step:
+/// 0.139, 6.4e-4, 3.40 s).
+const LEVEL_GAP: u8 = 1;
+
+/// An interval toward an unbounded stop (a benchmark's) spans at most this
+/// many of the shortest step.
+const UNBOUNDED_SPAN: f64 = (1u64 << 20) as f64;
+
+/// Where each particle is on the timeline of the current interval.
+#[derive(Default)]
+pub(super) struct TimeBins {
+    /// The interval's first and last time, and its length.
+    start: f64,
+    stop: f64,
+    span: f64,
+    /// The latest tick every particle has drifted to.
+    now: u64,
+    /// Each particle's current step: its first and last tick, and its level.
+    begin: Vec<u64>,
+    end: Vec<u64>,
+    level: Vec<u8>,
+    /// Whether the evaluation under way evaluates the particle.
+    pub(super) active: Vec<bool>,
+    /// Each particle's latest evaluation: its time, and ρ and h there.
+    pub(super) evaluated_at: Vec<f64>,
+    rho_evaluated: Vec<f64>,
+    h_evaluated: Vec<f64>,
+    /// The least level each particle's neighbours allow it (wake-ups).
+    required: Vec<AtomicU8>,
+}
+
+impl TimeBins {
+    fn time_at(&self, tick: u64) -> f64 {
+        if tick == TICKS {
+            self.stop
+        } else {
+            self.start + self.span * (tick as f64 / TICKS as f64)
+        }
+    }
+
+    /// The length of particle i's current step and its midpoint.
+    fn step_of(&self, i: usize) -> (f64, f64) {
+        let begin = self.time_at(self.begin[i]);
+        let length = self.time_at(self.end[i]) - begin;
+        (length, begin + 0.5 * length)
+    }
+
+    /// The lowest level whose step, `span` / 2^level, is at most `allowed`;
+    /// `None` if no level down to the deepest is.
+    fn level_for(&self, allowed: f64) -> Option<u8> {
+        (0..=DEPTH as u8).find(|&level| self.span / (1u64 << level) as f64 <= allowed)
+    }
+}
+
+/// The number of ticks of a step of `level`.
+fn ticks(level: u8) -> u64 {
+    1 << (DEPTH - level as u32)
+}
+
+impl<const D: usize, E: Effect> Solver<D, E> {
+    /// One step of the particles whose steps end first, beginning an
+    /// interval toward `t_stop` if none is under way.
+    pub(super) fn step_individually(&mut self, t_stop: f64) -> Result<(), Breakdown> {
+        if self.bins.as_ref().is_none_or(|bins| bins.now == TICKS) {
+            self.begin_interval(t_stop)?;
+        }
+        self.step_active()
+    }
+
+    /// Every particle begins a step at the current time, its rates fresh
+    /// (from the set-up, or the interval before, which ended on all of them).
+    fn begin_interval(&mut self, t_stop: f64) -> Result<(), Breakdown> {
+        let n = self.particles.len();
+        let shortest = (0..n)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|i| self.allowed_step(i))
+            .reduce(|| f64::INFINITY, f64::min);
+        let remaining = t_stop - self.time;
+        let bins = self.bins.get_or_insert_with(TimeBins::default);
+        bins.span = remaining.min(UNBOUNDED_SPAN * shortest);
+        bins.start = self.time;
+        bins.stop = if bins.span == remaining {
+            t_stop
+        } else {
+            self.time + bins.span
+        };
+        bins.now = 0;
+        bins.begin = vec![0; n];
+        bins.end = vec![TICKS; n];
+        bins.level = vec![0; n];
+        bins.active = vec![true; n];
+        bins.required = (0..n).map(|_| AtomicU8::new(0)).collect();
+        bins.evaluated_at = vec![self.time; n];
+        bins.rho_evaluated = self.particles.rho.clone();
+        bins.h_evaluated = self.particles.h.clone();
+        self.v_half.resize(n, Vector::zero());
+        self.e_half.resize(n, 0.0);
+        // Neighbours' levels settle in a few passes: each lifts a particle
+        // to within LEVEL_GAP of its neighbours' levels of the pass before.
+        let mut levels = self.levels_allowed(|_| 0)?;
+        loop {
+            let lifted = self.levels_allowed(|j| levels[j])?;
+            if lifted == levels {
+                break;
+            }
+            levels = lifted;
+        }
+        self.open_steps(&levels);
+        Ok(())
+    }
+
+    /// For each active particle, the level its allowed step needs, within
+    /// `LEVEL_GAP` of its neighbours' `neighbour_level`, and no lower than
+    /// a step that starts now may take.
+    fn levels_allowed(
+        &self,
+        neighbour_level: impl Fn(usize) -> u8 + Sync,
+    ) -> Result<Vec<u8>, Breakdown> {
+        let bins = self.bins.as_ref().expect("individual steps have bins");
+        let list = self.neighbors.as_ref().expect("built at the evaluation");
+        let p = &self.particles;
+        let domain = &self.config.domain;
+        // a step starting on tick `now` lasts at most 2^(trailing zeros) ticks
+        let aligned = (DEPTH - bins.now.trailing_zeros().min(DEPTH)) as u8;
+        let levels: Vec<Result<u8, f64>> = (0..p.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|i| {
+                if !bins.active[i] {
+                    return Ok(bins.level[i]);
+                }
+                let allowed = self.allowed_step(i);
+                let own = bins.level_for(allowed).ok_or(allowed)?;
+                let neighbours = interacting(list, &p.x, &p.h, domain, i)
+                    .map(|(j, _, _)| neighbour_level(j).saturating_sub(LEVEL_GAP))
+                    .max()
+                    .unwrap_or(0);
+                Ok(own.max(neighbours).max(aligned))
+            })
+            .collect();
+        match levels.iter().position(Result::is_err) {
+            Some(i) => Err(self.breakdown(
+                i,
+                Fault {
+                    quantity: "dt",
+                    value: levels[i].unwrap_err(),
+                    reason: "time step below 2^-40 of the interval to the next stop",
+                },
+            )),
+            None => Ok(levels.into_iter().flatten().collect()),
+        }
+    }
+
+    /// The active particles begin steps of `levels` now: the opening half kicks.
+    fn open_steps(&mut self, levels: &[u8]) {
+        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let now = bins.now;
+        for (i, &level) in levels.iter().enumerate() {
+            if bins.active[i] {
+                (bins.begin[i], bins.end[i], bins.level[i]) = (now, now + ticks(level), level);
+            }
+        }
+        let bins = &*bins;
+        let p = &mut self.particles;
+        (
+            &p.v,
+            &p.a,
+            &p.e,
+            &p.dedt,
+            &mut self.v_half,
+            &mut self.e_half,
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, (v, a, e, dedt, v_half, e_half))| {
+                if bins.active[i] {
+                    let (dt, _) = bins.step_of(i);
+                    *v_half = *v + *a * (0.5 * dt);
+                    *e_half = *e + *dedt * (0.5 * dt);
+                }
+            });
+        let shortest = (0..levels.len())
+            .filter(|&i| bins.active[i])
+            .map(|i| (bins.step_of(i).0, i))
+            .fold(
+                (f64::INFINITY, usize::MAX),
+                |a, b| if b.0 < a.0 { b } else { a },
+            );
+        (self.dt_next, self.dt_limiting) = shortest;
+    }
+
+    /// Drifts every particle to the first end of a step, evaluates the rates
+    /// of those whose step ends there, closes their steps and opens the next.
+    fn step_active(&mut self) -> Result<(), Breakdown> {
+        let started = Instant::now();
+        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let next = bins.end.par_iter().copied().min().expect("particles");
+        (&bins.end, &mut bins.active)
+            .into_par_iter()
+            .for_each(|(&end, active)| *active = end == next);
+        let (t_now, t_next) = (self.time, bins.time_at(next));
+        let bins = &*bins;
+        let domain = self.config.domain;
+        let p = &mut self.particles;
+        (
+            &mut p.x,
+            &mut p.v,
+            &p.a,
+            &mut p.e,
+            &p.dedt,
+            &mut self.v_half,
+            &self.e_half,
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, (x, v, a, e, dedt, v_half, e_half))| {
+                let (_, middle) = bins.step_of(i);
+                *x += *v_half * (t_next - t_now);
+                domain.confine(x, v_half);
+                *v = *v_half + *a * (t_next - middle);
+                *e = *e_half + *dedt * (t_next - middle);
+            });
+        self.timings.integration += started.elapsed().as_secs_f64();
+
+        self.compute_rates(t_next)?;
+
+        let started = Instant::now();
+        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let evaluated = close_steps(&mut self.particles, &self.v_half, &self.e_half, |i| {
+            bins.active[i].then(|| bins.step_of(i).0)
+        });
+        let p = &self.particles;
+        let TimeBins {
+            active,
+            evaluated_at,
+            rho_evaluated,
+            h_evaluated,
+            ..
+        } = bins;
+        (
+            &**active,
+            evaluated_at,
+            rho_evaluated,
+            h_evaluated,
+            &p.rho,
+            &p.h,
+        )
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .filter(|(active, ..)| **active)
+            .for_each(|(_, evaluated_at, rho_evaluated, h_evaluated, rho, h)| {
+                (*evaluated_at, *rho_evaluated, *h_evaluated) = (t_next, *rho, *h);
+            });
+        bins.now = next;
+        self.time = t_next;
+        self.steps += 1;
+        self.particle_steps += evaluated;
+        self.record_extremes();
+        self.audit()?;
+        if self.bins.as_ref().is_some_and(|bins| bins.now < TICKS) {
+            let bins = self.bins.as_ref().expect("individual steps have bins");
+            let levels = self.levels_allowed(|j| bins.level[j])?;
+            self.open_steps(&levels);
+            self.wake_neighbours();
+        }
+        self.timings.integration += started.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Cuts the steps of the particles whose neighbours have just begun
+    /// steps more than 2^LEVEL_GAP times shorter, with the kick corrected
+    /// to the cut step's length.
+    fn wake_neighbours(&mut self) {
+        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let list = self.neighbors.as_ref().expect("built at the evaluation");
+        let p = &self.particles;
+        let domain = &self.config.domain;
+        (0..p.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .filter(|&i| bins.active[i])
+            .for_each(|i| {
+                let least = bins.level[i].saturating_sub(LEVEL_GAP);
+                for (j, _, _) in interacting(list, &p.x, &p.h, domain, i) {
+                    bins.required[j].fetch_max(least, Ordering::Relaxed);
+                }
+            });
+        let (now, t_now) = (bins.now, self.time);
+        let cut: Vec<Option<(u64, u8)>> = (0..p.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|j| {
+                let required = bins.required[j].swap(0, Ordering::Relaxed);
+                if bins.active[j] || required <= bins.level[j] {
+                    return None;
+                }
+                let step = ticks(required);
+                let end = (now / step + 1) * step;
+                (end < bins.end[j]).then_some((end, required))
+            })
+            .collect();
+        let p = &mut self.particles;
+        (
+            &mut p.x,
+            &p.a,
+            &p.dedt,
+            &mut self.v_half,
+            &mut self.e_half,
+            &cut,
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(j, (x, a, dedt, v_half, e_half, cut))| {
+                if let Some((end, _)) = cut {
+                    let (length, _) = bins.step_of(j);
+                    let begin = bins.time_at(bins.begin[j]);
+                    let correction = 0.5 * (bins.time_at(*end) - begin - length);
+                    let kick = *a * correction;
+                    *v_half += kick;
+                    *e_half += *dedt * correction;
+                    // the drift so far, as if the corrected kick had been given
+                    *x += kick * (t_now - begin);
+                    domain.confine(x, &mut Vector::zero());
+                }
+            });
+        for (j, cut) in cut.into_iter().enumerate() {
+            if let Some((end, level)) = cut {
+                (bins.end[j], bins.level[j]) = (end, level);
+            }
+        }
+    }
+
+    /// The state of the particles this evaluation does not evaluate,
+    /// predicted along their current step: ρ and h carried from their last
+    /// evaluation by its dρ/dt (h ∝ ρ^(-1/D)), p and c from their EOS.
+    pub(super) fn predict_inactive(&mut self, t: f64) {
+        let Some(bins) = &self.bins else {
+            return;
+        };
+        let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
+        let p = &mut self.particles;
+        let (e, omega, material) = (&p.e, &p.omega, &p.material);
+        (
+            &mut p.rho,
+            &mut p.h,
+            &mut p.p,
+            &mut p.c,
+            &mut self.force_terms,
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, (rho, h, pressure, c, terms))| {
+                if bins.active[i] {
+                    return;
+                }
+                let rate = density_rate[i] / bins.rho_evaluated[i];
+                let elapsed = t - bins.evaluated_at[i];
+                *rho = bins.rho_evaluated[i] * (rate * elapsed).exp();
+                *h = bins.h_evaluated[i] * (-rate * elapsed / D as f64).exp();
+                let state = DensityState {
+                    h: *h,
+                    rho: *rho,
+                    omega: omega[i],
+                };
+                let (eos, force_terms) =
+                    ForceTerms::of(config, effects, i, material[i], state, e[i]);
+                (*pressure, *c, *terms) = (eos.p, eos.c, force_terms);
+            });
+    }
+}
+
+/// Whether the evaluation under way evaluates particle i: every particle
+/// with a global step (`active` is `None`).
+#[inline]
+pub(super) fn evaluates(active: Option<&[bool]>, i: usize) -> bool {
+    active.is_none_or(|active| active[i])
+}
