@@ -89,6 +89,7 @@ fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_th
         particles: 64_000,
         threads,
         steps: 20,
+        seconds: 64_000.0 * 20.0 / rate,
         particle_steps_per_second: rate,
         peak_memory_bytes: Some(200_000_000),
         bytes_per_particle: Some(3000.0),
@@ -105,6 +106,15 @@ fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_th
         },
         memory: vec![run(2, 1e6)],
         threads: vec![run(1, 1e6), run(2, 1.8e6)],
+        // the same run on individual steps: a fifth of the particle steps
+        // at half the rate takes 0.4 of the time
+        step_modes: vec![(
+            run(2, 1e6),
+            performance::BenchRun {
+                seconds: 0.512,
+                ..run(2, 0.5e6)
+            },
+        )],
     };
     let mut page = String::new();
     performance::section(&mut page, &[], &measured);
@@ -114,6 +124,7 @@ fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_th
         "| solver's force pass (every effect of the scene) | 30.0 | 15.00 |",
         "| solver's density pass (h iterations included) | 10.0 | 5.00 |",
         "| 1800000 (×1.80) | 200 | 3000 |",
+        "| studies/bench_box2d.toml | 64000 | 20, 1.28 | 20, 0.51 | 0.200 | ×2.50 |",
     ] {
         assert!(page.contains(row), "no `{row}` in\n{page}");
     }

@@ -16,6 +16,7 @@ use blastsph::report::markdown;
 use blastsph::report::performance::{self, BenchRun, Performance};
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, RunError};
+use blastsph::solver::StepMode;
 use blastsph::study::{self, Study, StudyOutcome, SweepOptions};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -76,9 +77,20 @@ enum Command {
         /// Steps to time after set-up, at least 1 (default: the whole run to the end time).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         steps: Option<u64>,
+        /// `global` or `individual`: the scene's `time_step.mode` replaced.
+        #[arg(long, value_parser = parse_step_mode)]
+        step_mode: Option<StepMode>,
         #[command(flatten)]
         threads: Threads,
     },
+}
+
+fn parse_step_mode(text: &str) -> Result<StepMode> {
+    match text {
+        "global" => Ok(StepMode::Global),
+        "individual" => Ok(StepMode::Individual),
+        _ => bail!("`{text}` is not a step mode: `global` or `individual`"),
+    }
 }
 
 #[derive(Args)]
@@ -297,12 +309,17 @@ fn run(cli: Cli) -> Result<()> {
         }) => run_scene(&scene, particles, out, threads.threads),
         Some(Command::Exact(exact)) => print_exact(exact),
         Some(Command::Bench {
-            scene,
+            scene: path,
             particles,
             steps,
+            step_mode,
             threads,
         }) => {
-            let scene = load_scene(&scene, particles)?;
+            let mut scene = load_scene(&path, particles)?;
+            if let Some(mode) = step_mode {
+                scene.time_step.mode = mode;
+                scene.revalidate(&path).context("--step-mode")?;
+            }
             let rate = simulation::with_threads(threads.threads, || {
                 simulation::step_rate(&scene, steps)
             })??;
@@ -361,19 +378,34 @@ fn measure_performance() -> Result<Performance> {
         (box3d, 3, [32_768, 110_592, 262_144]),
     ] {
         for particles in counts {
-            memory.push(bench_process(scene, dim, particles, Some(3), None)?);
+            memory.push(bench_process(scene, dim, particles, Some(3), None, None)?);
         }
     }
     let mut threads = Vec::new();
     for (scene, particles, steps) in [(box2d, 64_000, Some(20)), (sedov, 8000, None)] {
         for count in [1, 2] {
-            threads.push(bench_process(scene, 2, particles, steps, Some(count))?);
+            threads.push(bench_process(
+                scene,
+                2,
+                particles,
+                steps,
+                Some(count),
+                None,
+            )?);
         }
+    }
+    let individual = Path::new("studies/sedov_individual.toml");
+    let tnt = Path::new("studies/tnt.toml");
+    let mut step_modes = Vec::new();
+    for (scene, dim, particles) in [(individual, 2, 32_000), (tnt, 1, 8000)] {
+        let run = |mode| bench_process(scene, dim, particles, None, None, Some(mode));
+        step_modes.push((run("global")?, run("individual")?));
     }
     Ok(Performance {
         pairs,
         memory,
         threads,
+        step_modes,
     })
 }
 
@@ -384,6 +416,7 @@ fn bench_process(
     particles: usize,
     steps: Option<u64>,
     threads: Option<usize>,
+    step_mode: Option<&str>,
 ) -> Result<BenchRun> {
     let mut command = std::process::Command::new(std::env::current_exe()?);
     command
@@ -395,6 +428,9 @@ fn bench_process(
     }
     if let Some(threads) = threads {
         command.args(["--threads", &threads.to_string()]);
+    }
+    if let Some(mode) = step_mode {
+        command.args(["--step-mode", mode]);
     }
     let output = command.output()?;
     if !output.status.success() {
@@ -413,6 +449,7 @@ fn bench_process(
         particles: number("particles").unwrap_or(0.0) as usize,
         threads: threads.unwrap_or_else(rayon::current_num_threads),
         steps: number("steps").unwrap_or(0.0) as u64,
+        seconds: number("seconds").unwrap_or(f64::NAN),
         particle_steps_per_second: number("particle_steps_per_second").unwrap_or(f64::NAN),
         peak_memory_bytes: rate["peak_memory_bytes"].as_u64(),
         bytes_per_particle: number("bytes_per_particle"),

@@ -25,6 +25,7 @@ pub struct BenchRun {
     pub particles: usize,
     pub threads: usize,
     pub steps: u64,
+    pub seconds: f64,
     pub particle_steps_per_second: f64,
     pub peak_memory_bytes: Option<u64>,
     pub bytes_per_particle: Option<f64>,
@@ -49,6 +50,8 @@ pub struct Performance {
     pub pairs: PairTimings,
     pub memory: Vec<BenchRun>,
     pub threads: Vec<BenchRun>,
+    /// The same scene run to its end on a global step and on individual steps.
+    pub step_modes: Vec<(BenchRun, BenchRun)>,
 }
 
 /// The loops' costs on `scene` (2D, a unit square) halfway to its end time,
@@ -95,8 +98,8 @@ pub fn section(page: &mut String, outcomes: &[StudyOutcome], performance: &Perfo
     let _ = writeln!(
         page,
         "# Performance\n\nMeasured by the main job on this machine, in one run (the machines are \
-         noisy: compare within a table, not across runs). Every run steps all particles on one \
-         global time step (individual time steps are not built yet).\n"
+         noisy: compare within a table, not across runs). The studies step all particles on one \
+         global time step; the last table sets individual time steps against it.\n"
     );
     throughput_table(page, outcomes);
     pair_table(page, &performance.pairs);
@@ -112,6 +115,34 @@ pub fn section(page: &mut String, outcomes: &[StudyOutcome], performance: &Perfo
         "Threads: `study bench SCENE --particles N --steps 20 --threads T`.",
         &performance.threads,
     );
+    step_mode_table(page, &performance.step_modes);
+}
+
+/// Individual time steps against the global step on the same scene: the
+/// solve's seconds and the particles stepped.
+fn step_mode_table(page: &mut String, runs: &[(BenchRun, BenchRun)]) {
+    let _ = writeln!(
+        page,
+        "Individual time steps: `study bench SCENE --particles N --step-mode MODE`, the whole \
+         run to the end time.\n\n| scene | N | global: steps, s | individual: steps, s | \
+         particle-steps, individual / global | speed-up |\n|---|---:|---:|---:|---:|---:|"
+    );
+    for (global, individual) in runs {
+        let particle_steps = |run: &BenchRun| run.particle_steps_per_second * run.seconds;
+        let _ = writeln!(
+            page,
+            "| {} | {} | {}, {:.2} | {}, {:.2} | {:.3} | ×{:.2} |",
+            global.scene,
+            global.particles,
+            global.steps,
+            global.seconds,
+            individual.steps,
+            individual.seconds,
+            particle_steps(individual) / particle_steps(global),
+            global.seconds / individual.seconds,
+        );
+    }
+    page.push('\n');
 }
 
 /// The studies' own runs: particle-steps per second against N and where
