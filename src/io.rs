@@ -30,6 +30,11 @@ pub enum WriteError {
         path: PathBuf,
         cause: std::io::Error,
     },
+    #[error("{}: cannot take the lock: {cause}", path.display())]
+    Lock {
+        path: PathBuf,
+        cause: std::io::Error,
+    },
     #[error("{}: cannot encode as JSON: {cause}", path.display())]
     Json {
         path: PathBuf,

@@ -47,12 +47,20 @@ pub enum RunError {
     },
 }
 
-/// The solver's particles, effect fields and (where the materials define
-/// it) temperature at `time`, with the dimension erased.
+/// The solver's particles, effect fields, material (where the scene has
+/// several) and temperature (where the materials define it) at `time`, with
+/// the dimension erased.
 fn snapshot_of<const D: usize, E: Effect>(time: f64, solver: &Solver<D, E>) -> Snapshot {
     let p = solver.particles();
     let axis = |field: &[Vector<D>], k: usize| field.iter().map(|x| x[k]).collect();
     let mut extra = solver.effect_fields();
+    if solver.config().materials.len() > 1 {
+        // the material's index in the scene's list
+        extra.push((
+            "material".into(),
+            p.material.iter().map(|&m| m as f64).collect(),
+        ));
+    }
     if let Some(temperature) = solver.temperatures() {
         extra.push(("temperature".into(), temperature));
     }

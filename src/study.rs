@@ -16,6 +16,7 @@ use crate::simulation::case_store;
 use crate::simulation::{self, RunError, Summary, ThreadsError};
 use crate::snapshot::Snapshot;
 use crate::solver::PhaseTimings;
+use crate::vtk::{self, VtkError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -64,6 +65,25 @@ pub enum StudyError {
     },
     #[error("{}: cannot encode the table: {cause}", path.display())]
     Csv { path: PathBuf, cause: csv::Error },
+    #[error(transparent)]
+    Vtk(#[from] VtkError),
+    #[error("study `{study}` has no case `{id}`; its cases: {}", known.join(", "))]
+    UnknownCase {
+        study: String,
+        id: String,
+        known: Vec<String>,
+    },
+    #[error(
+        "study `{study}`: {} case(s) not finished: {}; run them first (study sweep {} --case ID)",
+        missing.len(),
+        missing.join(", "),
+        file.display()
+    )]
+    Unfinished {
+        study: String,
+        file: PathBuf,
+        missing: Vec<String>,
+    },
     #[error("study `{study}` fails its gate:\n  {}", failures.join("\n  "))]
     Gate {
         study: String,
@@ -766,14 +786,6 @@ impl Study {
             }
         }
     }
-
-    /// How many cases a sweep runs.
-    pub fn case_count(&self, quick: bool) -> usize {
-        self.variants
-            .iter()
-            .map(|v| self.points(v, quick).len())
-            .sum()
-    }
 }
 
 /// The fewest particles a case of a sweep may have.
@@ -834,18 +846,175 @@ fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Resu
     Scene::from_value(value, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
 }
 
+/// One case of a sweep: a variant at one point of its axis.
+#[derive(Clone, Debug)]
+pub struct Case<'a> {
+    /// Its folder under `cases/`, unique in its study: `cubic-8000`.
+    pub id: String,
+    pub variant: &'a Variant,
+    pub point: Point,
+    /// The variant's scene at the point.
+    pub scene: Scene,
+}
+
+impl Study {
+    /// Every case of the quick or the full sweep, in the study file's order.
+    pub fn cases(&self, quick: bool) -> Vec<Case<'_>> {
+        let mut cases = Vec::new();
+        for variant in &self.variants {
+            for point in self.points(variant, quick) {
+                let mut scene = variant.scene.clone();
+                let id = match point {
+                    Point::Particles(count) => {
+                        scene.set_particle_count(count);
+                        format!("{}-{count}", variant.name)
+                    }
+                    Point::Tolerance(tolerance) => {
+                        let kinetics = scene.effects.kinetics.as_mut().expect("validated on load");
+                        kinetics.tolerance = tolerance;
+                        format!("{}-tol{tolerance:e}", variant.name)
+                    }
+                };
+                cases.push(Case {
+                    id,
+                    variant,
+                    point,
+                    scene,
+                });
+            }
+        }
+        cases
+    }
+}
+
+/// Which of a sweep's cases a process runs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Selection {
+    All,
+    /// The case of this id (`Case::id`).
+    Case(String),
+    /// The cases k with k mod `count` = `index`: this process's share when
+    /// `count` processes split the sweep.
+    Shard {
+        index: usize,
+        count: usize,
+    },
+}
+
 /// How a sweep runs.
 pub struct SweepOptions<'a> {
     pub quick: bool,
     /// Where results, cases and plots go: reports/<study>.
     pub out: PathBuf,
     pub threads: Option<usize>,
-    /// Called as (case label, simulated time, end time, steps) while a case runs.
-    pub progress: &'a (dyn Fn(&str, f64, f64, u64) + Sync),
+    /// Whether each case also writes its snapshots as VTK files (`vtk`).
+    pub vtk: bool,
+    /// Called while a case runs and when it is done.
+    pub progress: &'a (dyn Fn(Progress) + Sync),
+}
+
+/// What a sweep reports of its cases as they run; `case` counts from 1 to
+/// `cases`, the cases this process runs.
+#[derive(Clone, Copy, Debug)]
+pub enum Progress<'a> {
+    Running {
+        case: usize,
+        cases: usize,
+        label: &'a str,
+        time: f64,
+        end: f64,
+        steps: u64,
+    },
+    /// Finished now, or `reused` from the cases' folder.
+    Finished {
+        case: usize,
+        cases: usize,
+        label: &'a str,
+        summary: &'a Summary,
+        reused: bool,
+    },
+}
+
+/// The selected cases of the sweep, in its order.
+pub fn select<'a>(
+    study: &'a Study,
+    quick: bool,
+    selection: &Selection,
+) -> Result<Vec<Case<'a>>, StudyError> {
+    let cases = study.cases(quick);
+    match selection {
+        Selection::All => Ok(cases),
+        Selection::Shard { index, count } => Ok(cases
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| k % count == *index)
+            .map(|(_, case)| case)
+            .collect()),
+        Selection::Case(id) => match cases.iter().position(|case| &case.id == id) {
+            Some(k) => Ok(vec![cases[k].clone()]),
+            None => Err(StudyError::UnknownCase {
+                study: study.spec.name.clone(),
+                id: id.clone(),
+                known: cases.into_iter().map(|case| case.id).collect(),
+            }),
+        },
+    }
+}
+
+/// Runs (or reuses) the selected cases, keeping each in the cases' folder;
+/// `report` then assembles the sweep once every case is there.
+pub fn run_cases(
+    study: &Study,
+    options: &SweepOptions,
+    selection: &Selection,
+) -> Result<(), StudyError> {
+    let cases = select(study, options.quick, selection)?;
+    for (k, case) in cases.iter().enumerate() {
+        run_or_reuse(study, case, (k + 1, cases.len()), options)?;
+    }
+    Ok(())
 }
 
 /// Runs (or reuses) every case of the sweep and fits what they show.
 pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, StudyError> {
+    let total = study.cases(options.quick).len();
+    assemble(study, options, |k, case| {
+        run_or_reuse(study, case, (k + 1, total), options)
+    })
+}
+
+/// The sweep assembled from its finished cases, running none; names the
+/// cases that are not finished, if any.
+pub fn report(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, StudyError> {
+    let folder = |case: &Case| options.out.join("cases").join(&case.id);
+    let missing: Vec<String> = study
+        .cases(options.quick)
+        .iter()
+        .filter(|case| case_store::read_summary(&folder(case), &case.scene).is_none())
+        .map(|case| case.id.clone())
+        .collect();
+    let unfinished = |missing| StudyError::Unfinished {
+        study: study.spec.name.clone(),
+        file: study.file.clone(),
+        missing,
+    };
+    if !missing.is_empty() {
+        return Err(unfinished(missing));
+    }
+    assemble(study, options, |_, case| {
+        let kept = case_store::read(&folder(case), &case.scene)
+            .ok_or_else(|| unfinished(vec![case.id.clone()]))?;
+        Ok((kept.summary, kept.snapshots))
+    })
+}
+
+/// Fits the sweep from its cases, each obtained by `obtain(k, case)` in
+/// the sweep's order.
+fn assemble(
+    study: &Study,
+    options: &SweepOptions,
+    mut obtain: impl FnMut(usize, &Case) -> Result<(Summary, Vec<Snapshot>), StudyError>,
+) -> Result<StudyOutcome, StudyError> {
     let axis = study.spec.axis();
     let first = &study.variants[0];
     // the first variant's finest case: the largest count, the tightest tolerance
@@ -858,44 +1027,31 @@ pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, Stud
     let mut largest = None;
     // each variant's last snapshot at the first variant's finest count
     let mut finest_by_variant = Vec::new();
-    for this in &study.variants {
-        let (variant, base) = (&this.name, &this.scene);
-        for point in study.points(this, options.quick) {
-            let mut scene = base.clone();
-            let (folder, tolerance) = match point {
-                Point::Particles(count) => {
-                    scene.set_particle_count(count);
-                    (format!("{variant}-{count}"), None)
-                }
-                Point::Tolerance(tolerance) => {
-                    let kinetics = scene.effects.kinetics.as_mut().expect("validated on load");
-                    kinetics.tolerance = tolerance;
-                    (format!("{variant}-tol{tolerance:e}"), Some(tolerance))
-                }
-            };
-            let folder = options.out.join("cases").join(folder);
-            let label = format!("{} {variant} {}", study.spec.name, point.label());
-            let (summary, snapshots) = run_or_reuse(&scene, &folder, options, &label)?;
-            let case = CaseResult {
-                variant: variant.clone(),
-                kernel: scene.kernel.kind.name().to_string(),
-                tolerance,
-                exact: scene
-                    .exact
-                    .as_ref()
-                    .map_or("", |e| e.describe())
-                    .to_string(),
-                summary,
-            };
-            if point == finest && study.variants.len() > 1 && axis == Axis::Particles {
-                let last = snapshots.last().expect("the end time is always a snapshot");
-                finest_by_variant.push((variant.clone(), this.scene.clone(), last.clone()));
-            }
-            if largest.is_none() && point == finest {
-                largest = Some((case.clone(), snapshots));
-            }
-            cases.push(case);
+    for (k, this) in study.cases(options.quick).iter().enumerate() {
+        let (summary, snapshots) = obtain(k, this)?;
+        let (variant, scene, point) = (&this.variant.name, &this.scene, this.point);
+        let case = CaseResult {
+            variant: variant.clone(),
+            kernel: scene.kernel.kind.name().to_string(),
+            tolerance: match point {
+                Point::Tolerance(tolerance) => Some(tolerance),
+                Point::Particles(_) => None,
+            },
+            exact: scene
+                .exact
+                .as_ref()
+                .map_or("", |e| e.describe())
+                .to_string(),
+            summary,
+        };
+        if point == finest && study.variants.len() > 1 && axis == Axis::Particles {
+            let last = snapshots.last().expect("the end time is always a snapshot");
+            finest_by_variant.push((variant.clone(), this.variant.scene.clone(), last.clone()));
         }
+        if largest.is_none() && point == finest {
+            largest = Some((case.clone(), snapshots));
+        }
+        cases.push(case);
     }
     let (largest, largest_snapshots) = largest.expect("the first variant ran its finest case");
     let reference_scene = &study.variants[0].scene;
@@ -960,27 +1116,62 @@ fn refinement(point: Point) -> f64 {
     }
 }
 
-/// A finished case is reused when it is kept in `folder` for this scene
-/// and code (`case_store`); otherwise it runs and is kept there.
+/// A finished case is reused when it is kept in its folder for this scene
+/// and code (`case_store`); otherwise it runs and is kept there. The folder
+/// is claimed first, so that a process sharing it waits for the run there
+/// and then reuses it. `place` is (k, n): the k-th of the n cases run here.
 fn run_or_reuse(
-    scene: &Scene,
-    folder: &Path,
+    study: &Study,
+    case: &Case,
+    place: (usize, usize),
     options: &SweepOptions,
-    label: &str,
 ) -> Result<(Summary, Vec<Snapshot>), StudyError> {
-    if let Some(kept) = case_store::read(folder, scene) {
+    let folder = options.out.join("cases").join(&case.id);
+    let label = format!(
+        "{} {} {}",
+        study.spec.name,
+        case.variant.name,
+        case.point.label()
+    );
+    let (k, n) = place;
+    let finished = |summary: &Summary, reused| {
+        (options.progress)(Progress::Finished {
+            case: k,
+            cases: n,
+            label: &label,
+            summary,
+            reused,
+        })
+    };
+    let _claim = case_store::claim(&folder)?;
+    if let Some(kept) = case_store::read(&folder, &case.scene) {
+        finished(&kept.summary, true);
         return Ok((kept.summary, kept.snapshots));
     }
-    let end = scene.end_time;
+    let end = case.scene.end_time;
     let outcome = match simulation::with_threads(options.threads, || {
-        simulation::run(scene, |t, steps| (options.progress)(label, t, end, steps))
+        simulation::run(&case.scene, |time, steps| {
+            (options.progress)(Progress::Running {
+                case: k,
+                cases: n,
+                label: &label,
+                time,
+                end,
+                steps,
+            })
+        })
     })? {
         Ok(outcome) => outcome,
         // kept and reported as a case that stopped, never hidden
         Err(RunError::Stopped { outcome, .. }) => *outcome,
         Err(error) => return Err(error.into()),
     };
-    case_store::write(folder, &outcome)?;
+    // the VTK files before the case store, whose summary marks the case done
+    if options.vtk {
+        vtk::write_series(&folder, &outcome.snapshots)?;
+    }
+    case_store::write(&folder, &outcome)?;
+    finished(&outcome.summary, false);
     Ok((outcome.summary, outcome.snapshots))
 }
 

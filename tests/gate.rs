@@ -16,7 +16,8 @@ fn gate(name: &str) {
         quick: true,
         out: out.path().to_path_buf(),
         threads: None,
-        progress: &|_, _, _, _| {},
+        vtk: false,
+        progress: &|_| {},
     };
     let outcome = study::sweep(&study, &options).unwrap();
     let failures = outcome.gate_failures();

@@ -38,6 +38,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
             "study",
             "report",
             "output",
+            "vtk",
         ],
     ),
 ];

@@ -39,7 +39,8 @@ fn sweep(study: &Study, out: &Path) -> study::StudyOutcome {
         quick: true,
         out: out.to_path_buf(),
         threads: None,
-        progress: &|_, _, _, _| {},
+        vtk: false,
+        progress: &|_| {},
     };
     study::sweep(study, &options).unwrap()
 }

@@ -17,7 +17,10 @@ use blastsph::report::performance::{self, BenchRun, Performance};
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, RunError};
 use blastsph::solver::StepMode;
-use blastsph::study::{self, Study, StudyOutcome, SweepOptions};
+use blastsph::study::{
+    self, GateVerdict, Selection, Study, StudyError, StudyOutcome, SweepOptions,
+};
+use blastsph::vtk;
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -34,6 +37,9 @@ struct Cli {
     /// Without a command: run every study's full sweep, not only the quick one of long studies.
     #[arg(long)]
     full: bool,
+    /// Write no VTK snapshots (series.pvd and one .vtu per output time) beside the CSV files.
+    #[arg(long, global = true)]
+    no_vtk: bool,
 }
 
 // Every command takes a negative number as a value (`allow_negative_numbers`):
@@ -47,10 +53,35 @@ enum Command {
         /// The quick sweep (CI's gate) instead of the full one.
         #[arg(long)]
         quick: bool,
+        /// Print the sweep's case ids, one per line, and run nothing.
+        #[arg(long, conflicts_with_all = ["case", "shard"])]
+        list: bool,
+        /// Run only the case of this id (see --list); `study report` then
+        /// assembles the sweep from the finished cases.
+        #[arg(long, conflicts_with = "shard")]
+        case: Option<String>,
+        /// I/N: run every N-th case from the I-th (I from 0), one of N
+        /// processes that share reports/<study>/cases/; then `study report`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<Selection>,
         #[command(flatten)]
         threads: Threads,
     },
-    /// Run one scene; writes DIR/final.csv and DIR/summary.json.
+    /// Rebuild results.csv and the plots of each study, and with no study
+    /// named reports/REPORT.md, from the finished cases, running nothing;
+    /// names the cases that are not finished.
+    Report {
+        /// Study files (default: every study the main job runs).
+        studies: Vec<PathBuf>,
+        /// The full sweep of every study (default: the quick one of long studies, as the main job).
+        #[arg(long)]
+        full: bool,
+        /// The quick sweep of every study.
+        #[arg(long, conflicts_with = "full")]
+        quick: bool,
+    },
+    /// Run one scene; writes DIR/final.csv, DIR/summary.json and the VTK
+    /// snapshots DIR/series.pvd, DIR/snapshot-KK.vtu.
     #[command(allow_negative_numbers = true)]
     Run {
         scene: PathBuf,
@@ -83,6 +114,23 @@ enum Command {
         #[command(flatten)]
         threads: Threads,
     },
+}
+
+/// `I/N` with 0 ≤ I < N.
+fn parse_shard(text: &str) -> Result<Selection> {
+    let (index, count) = text
+        .split_once('/')
+        .with_context(|| format!("`{text}` is not a shard: give I/N, e.g. 0/4"))?;
+    let number = |part: &str, what: &str| -> Result<usize> {
+        part.trim()
+            .parse()
+            .with_context(|| format!("`{text}`: {what} `{part}` is not a whole number"))
+    };
+    let (index, count) = (number(index, "I")?, number(count, "N")?);
+    if count == 0 || index >= count {
+        bail!("`{text}`: the shard I/N needs N ≥ 1 and 0 ≤ I < N");
+    }
+    Ok(Selection::Shard { index, count })
 }
 
 fn parse_step_mode(text: &str) -> Result<StepMode> {
@@ -290,23 +338,44 @@ fn main() {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let vtk = !cli.no_vtk;
     match cli.command {
-        None => main_job(cli.full),
+        None => main_job(cli.full, vtk),
         Some(Command::Sweep {
             study,
             quick,
+            list,
+            case,
+            shard,
             threads,
         }) => {
             let study = Study::load(&study)?;
-            let outcome = sweep_study(&study, quick, threads.threads, &git_revision())?;
-            Ok(study::enforce_gate(&outcome)?)
+            if list {
+                for case in study.cases(quick) {
+                    println!("{}", case.id);
+                }
+                return Ok(());
+            }
+            match case.map(Selection::Case).or(shard) {
+                Some(selection) => run_selected(&study, quick, threads.threads, vtk, &selection),
+                None => {
+                    let outcome =
+                        sweep_study(&study, quick, threads.threads, vtk, &git_revision())?;
+                    Ok(study::enforce_gate(&outcome)?)
+                }
+            }
         }
+        Some(Command::Report {
+            studies,
+            full,
+            quick,
+        }) => rebuild_reports(&studies, full, quick),
         Some(Command::Run {
             scene,
             particles,
             out,
             threads,
-        }) => run_scene(&scene, particles, out, threads.threads),
+        }) => run_scene(&scene, particles, out, threads.threads, vtk),
         Some(Command::Exact(exact)) => print_exact(exact),
         Some(Command::Bench {
             scene: path,
@@ -329,10 +398,12 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The main job: every study in studies/ and the hard-case suite in
-/// studies/hard/ (quick where the full one is long, unless `full`), then
-/// reports/REPORT.md.
-fn main_job(full: bool) -> Result<()> {
+/// Where the main job keeps the performance section's measurements, for
+/// `study report` to show them again.
+const PERFORMANCE_FILE: &str = "reports/performance.json";
+
+/// Every study in studies/ and the hard-case suite in studies/hard/, in order.
+fn main_job_studies() -> Result<Vec<Study>> {
     let mut files = Vec::new();
     for folder in ["studies", "studies/hard"] {
         let mut found: Vec<PathBuf> = std::fs::read_dir(folder)
@@ -343,21 +414,109 @@ fn main_job(full: bool) -> Result<()> {
         found.sort();
         files.extend(found);
     }
-    let studies = files
+    Ok(files
         .iter()
         .map(|path| Study::load(path))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()?)
+}
+
+/// The main job: every study (quick where the full one is long, unless
+/// `full`), the performance measurements, then reports/REPORT.md.
+fn main_job(full: bool, vtk: bool) -> Result<()> {
+    let studies = main_job_studies()?;
     let revision = git_revision();
     let mut outcomes = Vec::new();
     for study in &studies {
         let quick = study.spec.long && !full;
-        outcomes.push(sweep_study(study, quick, None, &revision)?);
+        outcomes.push(sweep_study(study, quick, None, vtk, &revision)?);
     }
     let performance = measure_performance()?;
-    let report = markdown::report(&outcomes, Some(&performance), &revision);
-    io::write_atomic(Path::new("reports/REPORT.md"), report.as_bytes())?;
-    println!("wrote reports/REPORT.md");
-    for outcome in &outcomes {
+    io::write_json(Path::new(PERFORMANCE_FILE), &performance)?;
+    finish(&outcomes, Some(Some(&performance)), &revision)
+}
+
+/// `study report`: the named studies (or the main job's, then REPORT.md
+/// with the performance section the main job measured last) assembled
+/// from their finished cases.
+fn rebuild_reports(files: &[PathBuf], full: bool, quick: bool) -> Result<()> {
+    let studies = if files.is_empty() {
+        main_job_studies()?
+    } else {
+        files
+            .iter()
+            .map(|path| Study::load(path))
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    let revision = git_revision();
+    let (mut outcomes, mut unfinished) = (Vec::new(), Vec::new());
+    for study in &studies {
+        let quick = quick || (study.spec.long && !full);
+        let options = SweepOptions {
+            quick,
+            out: study_folder(study),
+            threads: None,
+            vtk: false,
+            progress: &|_| {},
+        };
+        match study::report(study, &options) {
+            Ok(outcome) => {
+                markdown::study_plots(&options.out, &outcome, &revision)?;
+                println!("{}", outcome.golden_table());
+                outcomes.push(outcome);
+            }
+            Err(error @ StudyError::Unfinished { .. }) => unfinished.push(error.to_string()),
+            Err(error) => return Err(error.into()),
+        }
+    }
+    if !unfinished.is_empty() {
+        bail!("{}", unfinished.join("\n"));
+    }
+    if !files.is_empty() {
+        return finish(&outcomes, None, &revision);
+    }
+    let performance = match std::fs::read_to_string(PERFORMANCE_FILE) {
+        Ok(text) => Some(
+            serde_json::from_str::<Performance>(&text)
+                .with_context(|| format!("{PERFORMANCE_FILE}: not the main job's measurements"))?,
+        ),
+        Err(_) => {
+            eprintln!("{PERFORMANCE_FILE} not found: the report has no performance section (the main job measures it)");
+            None
+        }
+    };
+    finish(&outcomes, Some(performance.as_ref()), &revision)
+}
+
+/// Writes REPORT.md when `report` says with which performance section,
+/// prints the summary table, then enforces every study's gate.
+fn finish(
+    outcomes: &[StudyOutcome],
+    report: Option<Option<&Performance>>,
+    revision: &str,
+) -> Result<()> {
+    let written = "reports/REPORT.md";
+    if let Some(performance) = report {
+        let page = markdown::report(outcomes, performance, revision);
+        io::write_atomic(Path::new(written), page.as_bytes())?;
+    }
+    println!("\n{:<18} {:<6} {:>5}  gate", "study", "sweep", "cases");
+    for outcome in outcomes {
+        let verdict = match outcome.gate() {
+            GateVerdict::Passes => "passes".to_string(),
+            GateVerdict::NotGated => "not gated".to_string(),
+            GateVerdict::Fails(failures) => format!("FAILS ({} checks)", failures.len()),
+        };
+        let sweep = if outcome.quick { "quick" } else { "full" };
+        println!(
+            "{:<18} {sweep:<6} {:>5}  {verdict}",
+            outcome.spec.name,
+            outcome.cases.len()
+        );
+    }
+    if report.is_some() {
+        println!("report: {written}, the plots under reports/<study>/");
+    }
+    for outcome in outcomes {
         study::enforce_gate(outcome)?;
     }
     Ok(())
@@ -456,41 +615,139 @@ fn bench_process(
     })
 }
 
-/// One study's sweep with a progress bar on a terminal, then its plots.
+/// reports/<study>: its results, plots and cases.
+fn study_folder(study: &Study) -> PathBuf {
+    Path::new("reports").join(&study.spec.name)
+}
+
+/// Follows a sweep's cases: on a terminal a bar (case i of n, its simulated
+/// time and steps, the time left), and a line per finished case.
+struct CaseProgress {
+    bar: ProgressBar,
+}
+
+impl CaseProgress {
+    fn new() -> Self {
+        let bar = if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
+            ProgressBar::new(0)
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{prefix:>28} [{bar:30}] {msg}, {eta} left")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        Self { bar }
+    }
+
+    fn show(&self, event: study::Progress) {
+        const PER_CASE: u64 = 1000;
+        match event {
+            study::Progress::Running {
+                case,
+                cases,
+                label,
+                time,
+                end,
+                steps,
+            } => {
+                self.bar.set_length(cases as u64 * PER_CASE);
+                self.bar.set_prefix(label.to_string());
+                self.bar.set_position(
+                    (case as u64 - 1) * PER_CASE + (PER_CASE as f64 * time / end) as u64,
+                );
+                self.bar.set_message(format!(
+                    "case {case}/{cases}: t = {time:.3e} / {end:.3e}, {steps} steps"
+                ));
+            }
+            study::Progress::Finished {
+                case,
+                cases,
+                label,
+                summary,
+                reused,
+            } => {
+                let how = if reused {
+                    "kept from an earlier run".to_string()
+                } else {
+                    format!("{:.1} s", summary.wall_seconds)
+                };
+                let error = summary
+                    .l1
+                    .map(|l1| format!(", L1(rho) {}", study::significant(l1.rho, 4)))
+                    .unwrap_or_default();
+                let stopped = if summary.stopped.is_some() {
+                    ", stopped"
+                } else {
+                    ""
+                };
+                self.bar.set_position(case as u64 * PER_CASE);
+                let line = format!(
+                    "[{case}/{cases}] {label}: {} steps, {how}{error}{stopped}",
+                    summary.steps
+                );
+                // a hidden bar prints nothing: the line goes to stdout then
+                if self.bar.is_hidden() {
+                    println!("{line}");
+                } else {
+                    self.bar.println(line);
+                }
+            }
+        }
+    }
+}
+
+/// The options of a sweep of `study` into reports/<study>.
+fn sweep_options<'a>(
+    study: &Study,
+    quick: bool,
+    threads: Option<usize>,
+    vtk: bool,
+    progress: &'a (dyn Fn(study::Progress) + Sync),
+) -> SweepOptions<'a> {
+    SweepOptions {
+        quick,
+        out: study_folder(study),
+        threads,
+        vtk,
+        progress,
+    }
+}
+
+/// The cases `selection` names, run (or kept) with progress shown.
+fn run_selected(
+    study: &Study,
+    quick: bool,
+    threads: Option<usize>,
+    vtk: bool,
+    selection: &Selection,
+) -> Result<()> {
+    let progress = CaseProgress::new();
+    let show: &(dyn Fn(study::Progress) + Sync) = &|event| progress.show(event);
+    study::run_cases(
+        study,
+        &sweep_options(study, quick, threads, vtk, show),
+        selection,
+    )?;
+    progress.bar.finish_and_clear();
+    Ok(())
+}
+
+/// One study's sweep with its progress shown, then its plots.
 fn sweep_study(
     study: &Study,
     quick: bool,
     threads: Option<usize>,
+    vtk: bool,
     revision: &str,
 ) -> Result<StudyOutcome> {
-    let out = Path::new("reports").join(&study.spec.name);
-    let cases = study.case_count(quick);
-    let bar = if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
-        ProgressBar::new(1000)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{prefix:>28} [{bar:30}] {msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    let progress = |label: &str, t: f64, end: f64, steps: u64| {
-        bar.set_prefix(label.to_string());
-        bar.set_position((1000.0 * t / end) as u64);
-        bar.set_message(format!(
-            "t = {t:.3e} / {end:.3e}, {steps} steps ({cases} cases)"
-        ));
-    };
-    let options = SweepOptions {
-        quick,
-        out: out.clone(),
-        threads,
-        progress: &progress,
-    };
+    let progress = CaseProgress::new();
+    let show: &(dyn Fn(study::Progress) + Sync) = &|event| progress.show(event);
+    let options = sweep_options(study, quick, threads, vtk, show);
     let outcome = study::sweep(study, &options)?;
-    bar.finish_and_clear();
-    markdown::study_plots(&out, &outcome, revision)?;
+    progress.bar.finish_and_clear();
+    markdown::study_plots(&options.out, &outcome, revision)?;
     println!("{}", outcome.golden_table());
     Ok(outcome)
 }
@@ -534,6 +791,7 @@ fn run_scene(
     particles: Option<usize>,
     out: Option<PathBuf>,
     threads: Option<usize>,
+    vtk: bool,
 ) -> Result<()> {
     let scene = load_scene(path, particles)?;
     let out = out.unwrap_or_else(|| Path::new("reports/runs").join(&scene.name));
@@ -545,6 +803,9 @@ fn run_scene(
     let outcome = result.with_context(|| path.display().to_string())?;
     let last = outcome.snapshots.last().context("no snapshot")?;
     output::write_snapshot_csv(&out.join("final.csv"), last)?;
+    if vtk {
+        vtk::write_series(&out, &outcome.snapshots)?;
+    }
     io::write_json(&out.join("summary.json"), &outcome.summary)?;
     println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
     for warning in &outcome.summary.warnings {

@@ -8,6 +8,7 @@ use crate::scene::Scene;
 use crate::simulation::{self, RunError};
 use crate::solver::Pass;
 use crate::study::{significant, StudyOutcome};
+use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 use std::time::Instant;
 
@@ -18,7 +19,7 @@ const THROUGHPUT_STUDIES: [&str; 3] = ["sedov", "sedov3d", "tnt"];
 const REPEATS: usize = 15;
 
 /// One `study bench` run, as the report lists it.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchRun {
     pub scene: String,
     pub dim: usize,
@@ -33,7 +34,7 @@ pub struct BenchRun {
 
 /// Nanoseconds per interacting pair (pairs counted from both sides) of
 /// each loop on one state.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PairTimings {
     pub scene: String,
     pub particles: usize,
@@ -45,7 +46,7 @@ pub struct PairTimings {
 }
 
 /// What the section shows beyond the studies' own runs.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Performance {
     pub pairs: PairTimings,
     pub memory: Vec<BenchRun>,
