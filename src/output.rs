@@ -29,7 +29,7 @@ pub enum SnapshotError {
     MissingColumns { path: PathBuf },
 }
 
-/// The snapshot as CSV, one row per particle: x[,y,z], vx[,vy,vz], m, rho,
+/// The snapshot as CSV, one row per particle: `x[,y,z], vx[,vy,vz]`, m, rho,
 /// p, e, h, then the switched-on effects' fields. Numbers are written in
 /// their shortest exact form, so equal files mean bit-identical results.
 pub fn snapshot_csv(snapshot: &Snapshot) -> Result<Vec<u8>, SnapshotError> {

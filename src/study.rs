@@ -904,7 +904,7 @@ pub enum Selection {
 /// How a sweep runs.
 pub struct SweepOptions<'a> {
     pub quick: bool,
-    /// Where results, cases and plots go: reports/<study>.
+    /// Where results, cases and plots go: `reports/<study>`.
     pub out: PathBuf,
     pub threads: Option<usize>,
     /// Whether each case also writes its snapshots as VTK files (`vtk`).

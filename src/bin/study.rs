@@ -46,7 +46,7 @@ struct Cli {
 // `--time -1` is then refused as out of range, not as an unexpected argument.
 #[derive(Subcommand)]
 enum Command {
-    /// Sweep a study's particle counts; writes reports/<study>/ (results.csv, plots).
+    /// Sweep a study's particle counts; writes reports/STUDY/ (results.csv, plots).
     #[command(allow_negative_numbers = true)]
     Sweep {
         study: PathBuf,
@@ -61,7 +61,7 @@ enum Command {
         #[arg(long, conflicts_with = "shard")]
         case: Option<String>,
         /// I/N: run every N-th case from the I-th (I from 0), one of N
-        /// processes that share reports/<study>/cases/; then `study report`.
+        /// processes that share reports/STUDY/cases/; then `study report`.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<Selection>,
         #[command(flatten)]
@@ -88,7 +88,7 @@ enum Command {
         /// Override the scene's particle count.
         #[arg(long)]
         particles: Option<usize>,
-        /// Output folder (default: reports/runs/<scene name>).
+        /// Output folder (default: reports/runs/SCENE_NAME).
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
@@ -615,7 +615,7 @@ fn bench_process(
     })
 }
 
-/// reports/<study>: its results, plots and cases.
+/// `reports/<study>`: its results, plots and cases.
 fn study_folder(study: &Study) -> PathBuf {
     Path::new("reports").join(&study.spec.name)
 }
@@ -698,7 +698,7 @@ impl CaseProgress {
     }
 }
 
-/// The options of a sweep of `study` into reports/<study>.
+/// The options of a sweep of `study` into `reports/<study>`.
 fn sweep_options<'a>(
     study: &Study,
     quick: bool,

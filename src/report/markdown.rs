@@ -8,7 +8,7 @@ use crate::study::{significant, Axis, CaseResult, GateVerdict, Quantity, StudyOu
 use std::fmt::Write;
 use std::path::Path;
 
-/// Draws a study's plots into `dir` (reports/<study>): the profiles of its
+/// Draws a study's plots into `dir` (`reports/<study>`): the profiles of its
 /// largest case against the exact solution, L1 against N with the fitted
 /// orders, and error against solve time (the stepping, without the set-up).
 pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result<(), PlotError> {

@@ -1,6 +1,6 @@
 //! Profile and convergence plots, each written as a PNG (to look at) and an SVG (for the report).
 //!
-//! A figure is drawn by one generic [`Figure::draw`] over the plotters backend, called once for
+//! A figure is drawn by one generic `Figure::draw` over the plotters backend, called once for
 //! the bitmap and once for the SVG, so both files always show the same picture.
 
 use std::collections::HashSet;

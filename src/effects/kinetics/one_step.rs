@@ -78,7 +78,7 @@ fn lee_tarver(l: &LeeTarver, lambda: f64, rho: f64, p: f64) -> f64 {
 }
 
 impl StiffSystem for OneStep<'_> {
-    /// [λ].
+    /// The reacted fraction `[λ]`.
     type State = [f64; 1];
 
     fn rate(&self, y: &[f64], rate: &mut [f64]) {
