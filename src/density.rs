@@ -6,8 +6,11 @@ use crate::kernel::Kernel;
 /// One particle's density state at smoothing length h.
 #[derive(Clone, Copy, Debug)]
 pub struct DensityState {
+    /// The smoothing length.
     pub h: f64,
+    /// The summation density ρ at h.
     pub rho: f64,
+    /// The grad-h factor Ω at h.
     pub omega: f64,
 }
 

@@ -3,6 +3,7 @@
 use crate::space::Vector;
 use serde::{Deserialize, Serialize};
 
+/// What an axis of the box does at its two ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Boundary {
@@ -14,14 +15,19 @@ pub enum Boundary {
     Wall,
 }
 
+/// The simulation box: its corners and each axis's boundary.
 #[derive(Clone, Copy, Debug)]
 pub struct Domain<const D: usize> {
+    /// The corner with the lowest coordinates.
     pub lower: Vector<D>,
+    /// The corner with the highest coordinates.
     pub upper: Vector<D>,
+    /// The boundary of each axis.
     pub boundary: [Boundary; D],
 }
 
 impl<const D: usize> Domain<D> {
+    /// The box's extent along `axis`.
     pub fn length(&self, axis: usize) -> f64 {
         self.upper[axis] - self.lower[axis]
     }
@@ -31,10 +37,12 @@ impl<const D: usize> Domain<D> {
         (self.lower + self.upper) * 0.5
     }
 
+    /// The box's volume (its length in 1D, its area in 2D).
     pub fn volume(&self) -> f64 {
         (0..D).map(|k| self.length(k)).product()
     }
 
+    /// Whether `axis` wraps around.
     pub fn is_periodic(&self, axis: usize) -> bool {
         self.boundary[axis] == Boundary::Periodic
     }

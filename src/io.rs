@@ -8,36 +8,58 @@ use std::path::{Path, PathBuf};
 /// Why a file could not be written: the path and what failed there.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
+    /// The folder could not be created.
     #[error("{}: cannot create the folder: {cause}", path.display())]
     Folder {
+        /// The folder.
         path: PathBuf,
+        /// The underlying I/O error.
         cause: std::io::Error,
     },
+    /// The path names no file.
     #[error("{}: the output path has no file name", path.display())]
-    NoFileName { path: PathBuf },
+    NoFileName {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// The temporary file could not be created.
     #[error("{}: cannot create: {cause}", path.display())]
     Create {
+        /// The temporary file.
         path: PathBuf,
+        /// The underlying I/O error.
         cause: std::io::Error,
     },
+    /// The temporary file could not be written or synced to disk.
     #[error("{}: cannot write: {cause}", path.display())]
     Write {
+        /// The temporary file.
         path: PathBuf,
+        /// The underlying I/O error.
         cause: std::io::Error,
     },
+    /// The temporary file could not be renamed to the final path.
     #[error("{}: cannot rename into place: {cause}", path.display())]
     Rename {
+        /// The final path.
         path: PathBuf,
+        /// The underlying I/O error.
         cause: std::io::Error,
     },
+    /// A folder's lock file could not be opened or locked.
     #[error("{}: cannot take the lock: {cause}", path.display())]
     Lock {
+        /// The lock file.
         path: PathBuf,
+        /// The underlying I/O error.
         cause: std::io::Error,
     },
+    /// The value could not be encoded as JSON.
     #[error("{}: cannot encode as JSON: {cause}", path.display())]
     Json {
+        /// The file the value was for.
         path: PathBuf,
+        /// The encoding error.
         cause: serde_json::Error,
     },
 }

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 /// Support radius in units of h, shared by every kernel.
 pub const SUPPORT: f64 = 2.0;
 
+/// The radial shape of a smoothing kernel, as a scene's `kernel.kind` names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum KernelKind {
@@ -29,6 +30,7 @@ pub enum KernelKind {
 }
 
 impl KernelKind {
+    /// Every kernel shape.
     pub const ALL: [KernelKind; 5] = [
         KernelKind::Spiky,
         KernelKind::Cubic,
@@ -37,6 +39,7 @@ impl KernelKind {
         KernelKind::Quintic,
     ];
 
+    /// The shape's name as scene files spell it (snake_case).
     pub fn name(self) -> &'static str {
         match self {
             KernelKind::Spiky => "spiky",
@@ -56,12 +59,14 @@ pub struct Kernel<const D: usize> {
 }
 
 impl<const D: usize> Kernel<D> {
+    /// The kernel of shape `kind`, normalised in D dimensions.
     pub fn new(kind: KernelKind) -> Self {
         let mut kernel = Self { kind, sigma: 1.0 };
         kernel.sigma = 1.0 / (unit_sphere_surface(D) * kernel.radial_moment());
         kernel
     }
 
+    /// The kernel's shape.
     pub fn kind(&self) -> KernelKind {
         self.kind
     }
@@ -227,16 +232,19 @@ impl<const D: usize> KernelAt<D> {
         self.kernel.shape_within(r * self.inv_h)
     }
 
+    /// W(r, h).
     #[inline]
     pub fn value(&self, r: f64) -> f64 {
         self.value_scale * self.shape(r).0
     }
 
+    /// ∂W/∂r: the gradient is r̂ times this.
     #[inline]
     pub fn derivative(&self, r: f64) -> f64 {
         self.derivative_scale * self.shape(r).1
     }
 
+    /// W and ∂W/∂h together, for the density and grad-h (Ω) sums.
     #[inline]
     pub fn value_and_h_derivative(&self, r: f64) -> (f64, f64) {
         let q = r * self.inv_h;

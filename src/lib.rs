@@ -49,38 +49,38 @@
 // Validation writes `!(x > 0.0)` on purpose: NaN must fail the check too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod density;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod domain;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod effects;
 pub mod exact;
 pub mod init;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod io;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod kernel;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod materials;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod memory;
 pub mod metrics;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod neighbor_list;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod neighbors;
 pub mod output;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod particles;
 pub mod report;
 pub mod scene;
 pub mod simulation;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod snapshot;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod solver;
-#[warn(missing_docs)]
+#[deny(missing_docs)]
 pub mod space;
 pub mod study;
 pub mod vtk;

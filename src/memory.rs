@@ -14,10 +14,13 @@ fn status_bytes(field: &str) -> Option<u64> {
     Some(kib * 1024)
 }
 
+/// The resident memory now (VmRSS), in bytes.
 pub fn resident_bytes() -> Option<u64> {
     status_bytes("VmRSS:")
 }
 
+/// The peak resident memory (VmHWM) since start or the last `reset_peak`,
+/// in bytes.
 pub fn peak_resident_bytes() -> Option<u64> {
     status_bytes("VmHWM:")
 }

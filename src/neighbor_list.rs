@@ -15,6 +15,8 @@ const CHUNK: usize = 1024;
 /// Consecutive particles whose rows one task gathers into one buffer.
 const BLOCK: usize = 256;
 
+/// Each particle's candidate neighbours, in rows kept across time steps
+/// while they still cover every support.
 pub struct NeighborList<const D: usize> {
     /// Positions at the build, from which displacements are measured.
     anchor: Vec<Vector<D>>,
@@ -115,10 +117,12 @@ impl<const D: usize> NeighborList<D> {
         }
     }
 
+    /// The number of particles (rows) the list was built for.
     pub fn len(&self) -> usize {
         self.anchor.len()
     }
 
+    /// Whether the list was built for no particles.
     pub fn is_empty(&self) -> bool {
         self.anchor.is_empty()
     }

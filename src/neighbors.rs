@@ -8,6 +8,7 @@ use crate::space::Vector;
 /// open domain cannot blow up the grid.
 const MAX_CELLS_PER_PARTICLE: usize = 4;
 
+/// A uniform grid of cells over the particles, each cell listing the particles in it.
 pub struct CellGrid<const D: usize> {
     origin: Vector<D>,
     width: [f64; D],

@@ -7,21 +7,31 @@ use crate::space::{accumulate, Vector};
 /// enough that the per-step loops of a 1D run are not all scheduling.
 pub const CHUNK: usize = 256;
 
+/// The per-particle state, one column per field in the particles' order
+/// (wall mirrors appended during a rate evaluation).
 #[derive(Clone, Debug, Default)]
 pub struct Particles<const D: usize> {
+    /// Positions.
     pub x: Vec<Vector<D>>,
+    /// Velocities.
     pub v: Vec<Vector<D>>,
+    /// Masses.
     pub m: Vec<f64>,
     /// Specific internal energy.
     pub e: Vec<f64>,
+    /// Densities.
     pub rho: Vec<f64>,
+    /// Smoothing lengths.
     pub h: Vec<f64>,
+    /// Pressures.
     pub p: Vec<f64>,
     /// Sound speed.
     pub c: Vec<f64>,
     /// Grad-h correction Ω = 1 + (h / (D ρ)) Σ m ∂W/∂h (1 for fixed h).
     pub omega: Vec<f64>,
+    /// Accelerations.
     pub a: Vec<Vector<D>>,
+    /// Rates of change of the specific internal energy, de/dt.
     pub dedt: Vec<f64>,
     /// Largest signal speed over the neighbours, for the Courant condition.
     pub signal: Vec<f64>,
@@ -57,10 +67,12 @@ impl<const D: usize> Particles<D> {
         }
     }
 
+    /// The number of particles.
     pub fn len(&self) -> usize {
         self.x.len()
     }
 
+    /// Whether there are no particles.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
     }

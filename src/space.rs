@@ -2,6 +2,7 @@
 
 use std::ops::{Add, AddAssign, Index, IndexMut, Mul, Neg, Sub, SubAssign};
 
+/// A vector in D dimensions: a position, a velocity, a displacement.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Vector<const D: usize>(pub [f64; D]);
 
@@ -12,16 +13,19 @@ impl<const D: usize> Default for Vector<D> {
 }
 
 impl<const D: usize> Vector<D> {
+    /// The zero vector.
     pub const fn zero() -> Self {
         Self([0.0; D])
     }
 
+    /// The vector of the first D values of `values` (which must hold at least D).
     pub fn from_slice(values: &[f64]) -> Self {
         let mut v = Self::zero();
         v.0.copy_from_slice(&values[..D]);
         v
     }
 
+    /// The dot product.
     pub fn dot(&self, other: &Self) -> f64 {
         let mut sum = 0.0;
         for k in 0..D {
@@ -30,10 +34,12 @@ impl<const D: usize> Vector<D> {
         sum
     }
 
+    /// The squared Euclidean norm.
     pub fn norm_squared(&self) -> f64 {
         self.dot(self)
     }
 
+    /// The Euclidean norm.
     #[inline]
     pub fn norm(&self) -> f64 {
         // |x| exactly in 1D, without the square root on the pair loops' path
@@ -44,6 +50,7 @@ impl<const D: usize> Vector<D> {
         }
     }
 
+    /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|c| c.is_finite())
     }

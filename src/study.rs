@@ -494,6 +494,37 @@ pub struct Profile {
     pub reacted_exact: Vec<[f64; 2]>,
 }
 
+/// The largest ρ, |v| and p over the particles at each output time of one
+/// case: how the peaks settle in time (a detonation's towards its CJ state).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeakHistory {
+    pub particles: usize,
+    /// Per output time: (t, max ρ, max |v|, max p).
+    pub rows: Vec<[f64; 4]>,
+}
+
+impl PeakHistory {
+    fn of(particles: usize, snapshots: &[Snapshot]) -> Self {
+        let largest = |values: &mut dyn Iterator<Item = f64>| values.fold(f64::NAN, f64::max);
+        let rows = snapshots
+            .iter()
+            .map(|s| {
+                let speed = |i: usize| s.v.iter().map(|axis| axis[i] * axis[i]).sum::<f64>().sqrt();
+                [
+                    s.time,
+                    largest(&mut s.rho.iter().copied()),
+                    largest(&mut (0..s.len()).map(speed)),
+                    largest(&mut s.p.iter().copied()),
+                ]
+            })
+            .collect();
+        Self { particles, rows }
+    }
+}
+
+/// Output times from which a case's peaks are followed in time.
+const PEAK_HISTORY_TIMES: usize = 3;
+
 /// Everything a sweep found.
 #[derive(Clone, Debug)]
 pub struct StudyOutcome {
@@ -514,6 +545,12 @@ pub struct StudyOutcome {
     /// With several variants: each variant's profile at the end time, of
     /// its case at the largest count of the first variant (if it ran it).
     pub variant_profiles: Vec<(String, Profile)>,
+    /// The largest case's particles at the end time (the pictures of a 2D
+    /// or 3D blast).
+    pub largest_final: Snapshot,
+    /// The first variant's cases' peaks at every output time, where the
+    /// scene has several (`PEAK_HISTORY_TIMES`); else empty.
+    pub peaks: Vec<PeakHistory>,
 }
 
 impl Study {
@@ -1027,8 +1064,12 @@ fn assemble(
     let mut largest = None;
     // each variant's last snapshot at the first variant's finest count
     let mut finest_by_variant = Vec::new();
+    let mut peaks = Vec::new();
     for (k, this) in study.cases(options.quick).iter().enumerate() {
         let (summary, snapshots) = obtain(k, this)?;
+        if std::ptr::eq(this.variant, first) && snapshots.len() >= PEAK_HISTORY_TIMES {
+            peaks.push(PeakHistory::of(summary.particles, &snapshots));
+        }
         let (variant, scene, point) = (&this.variant.name, &this.scene, this.point);
         let case = CaseResult {
             variant: variant.clone(),
@@ -1054,6 +1095,10 @@ fn assemble(
         cases.push(case);
     }
     let (largest, largest_snapshots) = largest.expect("the first variant ran its finest case");
+    let largest_final = largest_snapshots
+        .last()
+        .expect("the end time is always a snapshot")
+        .clone();
     let reference_scene = &study.variants[0].scene;
     let profiles = match axis {
         // a reactor's state is uniform: there is no profile to show
@@ -1091,6 +1136,8 @@ fn assemble(
         largest,
         profiles,
         variant_profiles,
+        largest_final,
+        peaks,
     };
     write_results(&options.out.join("results.csv"), &outcome)?;
     Ok(outcome)

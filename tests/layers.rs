@@ -39,6 +39,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
             "report",
             "output",
             "vtk",
+            "pictures",
         ],
     ),
 ];

@@ -6,9 +6,10 @@ use std::path::Path;
 
 use blastsph::exact::reference::Level;
 use blastsph::metrics::fit_power_law;
-use blastsph::report::plots::{loglog_plot, profile_plot};
+use blastsph::report::plots::{field_plot, loglog_plot, peak_plot, profile_plot};
 use blastsph::report::{PlotLabel, Series};
-use blastsph::study::Profile;
+use blastsph::snapshot::Snapshot;
+use blastsph::study::{PeakHistory, Profile};
 
 const GAMMA: f64 = 1.4;
 
@@ -184,17 +185,110 @@ fn sod_profile_plot_is_written() {
 }
 
 #[test]
-fn many_times_share_the_panels() {
+fn many_times_are_shown_as_small_multiples() {
     let dir = tempfile::tempdir().unwrap();
     let profiles = detonation_profiles();
     // A full commit hash makes the title long; its font shrinks to fit (look via PLOTS_PREVIEW).
     let mut label = label("detonation", 300);
     label.revision = "1a2b3c4-test-5d6e7f8091a2b3c4d5e6f708192a3b4c5d6e7f8-dirty".into();
     profile_plot(dir.path(), "detonation", &profiles, &label).unwrap();
-    let svg = check_outputs(dir.path(), "detonation", (1200, 450));
+    // 14 times in rows of at most four: four rows of three panels
+    let svg = check_outputs(dir.path(), "detonation", (1200, 60 + 4 * 330));
     assert!(svg.contains("detonation"));
     assert!(svg.contains("CJ state"));
     assert!(svg.contains("14 times"));
+    assert_eq!(svg.matches("density ρ").count(), 4);
+}
+
+/// A 2D blast-like snapshot: a dense ring at r = 0.3 on a polar lattice.
+fn ring_snapshot(dim: usize) -> Snapshot {
+    let mut snapshot = Snapshot {
+        time: 0.1,
+        dim,
+        x: vec![Vec::new(); dim],
+        v: vec![Vec::new(); dim],
+        m: Vec::new(),
+        rho: Vec::new(),
+        p: Vec::new(),
+        e: Vec::new(),
+        h: Vec::new(),
+        extra: Vec::new(),
+    };
+    for k in 0..2000 {
+        let (r, angle) = (0.5 * (k % 40) as f64 / 40.0, (k / 40) as f64 * 0.1257);
+        let position = [r * angle.cos(), r * angle.sin(), 0.01 * (k % 3) as f64];
+        for axis in 0..dim {
+            snapshot.x[axis].push(position[axis]);
+            snapshot.v[axis].push(0.0);
+        }
+        let rho = 1.0 + 3.0 * (-((r - 0.3) / 0.03).powi(2)).exp();
+        for (field, value) in [
+            (&mut snapshot.m, 1e-3),
+            (&mut snapshot.rho, rho),
+            (&mut snapshot.p, rho),
+            (&mut snapshot.e, 1.0),
+            (&mut snapshot.h, 0.05),
+        ] {
+            field.push(value);
+        }
+    }
+    snapshot
+}
+
+#[test]
+fn a_blast_is_pictured_coloured_by_density_beside_its_profile() {
+    let dir = tempfile::tempdir().unwrap();
+    let profile = sod_profile(0.2);
+    for dim in [2, 3] {
+        let stem = format!("field{dim}d");
+        field_plot(
+            dir.path(),
+            &stem,
+            &ring_snapshot(dim),
+            &profile,
+            &label("ring", 2000),
+        )
+        .unwrap();
+        let svg = check_outputs(dir.path(), &stem, (1300, 620));
+        assert!(svg.contains("N = 2000") && svg.contains("t = 0.1"));
+        assert_eq!(
+            svg.contains("slice"),
+            dim == 3,
+            "a 3D blast is shown as a slice"
+        );
+    }
+    // a 1D run has no plane to picture
+    assert!(field_plot(
+        dir.path(),
+        "line",
+        &ring_snapshot(1),
+        &profile,
+        &label("ring", 1)
+    )
+    .is_err());
+}
+
+#[test]
+fn peaks_are_drawn_against_time_with_their_levels() {
+    let dir = tempfile::tempdir().unwrap();
+    let peaks: Vec<PeakHistory> = [500, 1000]
+        .iter()
+        .map(|&particles| PeakHistory {
+            particles,
+            rows: (1..=5)
+                .map(|k| {
+                    let t = k as f64 * 1e-6;
+                    let approach = 1.0 - 0.5 / (k as f64 * particles as f64 / 500.0);
+                    [t, 2200.0 * approach, 1800.0 * approach, 2e10 * approach]
+                })
+                .collect(),
+        })
+        .collect();
+    let levels = detonation_profiles()[0].levels.clone();
+    peak_plot(dir.path(), "peaks", &peaks, &levels, &label("tnt", 1000)).unwrap();
+    let svg = check_outputs(dir.path(), "peaks", (1300, 460));
+    assert!(svg.contains("N = 500") && svg.contains("N = 1000") && svg.contains("CJ state"));
+    assert!(peak_plot(dir.path(), "none", &[], &levels, &label("tnt", 1)).is_err());
 }
 
 #[test]

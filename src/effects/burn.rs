@@ -23,10 +23,13 @@ use crate::particles::{Particles, CHUNK};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// How λ grows once the front has lit a particle (`mode` of `[effects.burn]`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BurnMode {
+    /// λ = 1 from the light time on.
     Instant,
+    /// λ grows as (t − t_l) D / (w h), over `ramp_width` smoothing lengths of front travel.
     Ramp,
 }
 
@@ -39,12 +42,17 @@ pub enum BurnMode {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BurnSpec {
+    /// The detonation point, one coordinate per axis.
     pub origin: Vec<f64>,
+    /// The detonation speed D; absent: the CJ speed of the products.
     #[serde(default)]
     pub speed: Option<f64>,
+    /// How λ grows once a particle is lit.
     pub mode: BurnMode,
+    /// w, the ramp width in smoothing lengths (ramp mode only; 3 by default).
     #[serde(default = "default_ramp_width")]
     pub ramp_width: f64,
+    /// The reacting material to light; needed only when the scene has more than one.
     #[serde(default)]
     pub material: Option<String>,
 }
@@ -132,10 +140,12 @@ impl EffectSpec for BurnSpec {
     }
 }
 
+/// The programmed burn: each particle's light time and reacted fraction λ.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Burn {
     /// The material whose particles it lights (the others keep λ = 0).
     material: u32,
+    /// The front that lights the particles.
     pub front: Front,
     /// Per particle: when the front lights it, and its reacted fraction λ.
     light_time: Vec<f64>,
@@ -149,16 +159,20 @@ pub struct Burn {
 pub struct Front {
     /// The detonation point, padded with zeros beyond the scene's dimension.
     pub origin: [f64; 3],
+    /// D, the speed the front runs out at.
     pub speed: f64,
+    /// How λ grows once a particle is lit.
     pub mode: BurnMode,
     /// w, the ramp width in smoothing lengths (ramp mode only).
     pub ramp_width: f64,
     /// ρ₀ and V_CJ = ρ₀/ρ_CJ of the compression burn.
     pub rho0: f64,
+    /// V_CJ = ρ₀/ρ_CJ, the volume V = ρ₀/ρ at which the compression burn reaches λ = 1.
     pub cj_volume: f64,
 }
 
 impl Front {
+    /// t_l = |x − origin| / D, when the front reaches `position`.
     pub fn light_time(&self, position: &[f64]) -> f64 {
         let distance2: f64 = position
             .iter()

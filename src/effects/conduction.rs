@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConductionSpec {
+    /// α_u, the conductivity coefficient (the largest α_u with a `switch`).
     pub alpha: f64,
     /// A time-dependent α_u per particle instead of one α_u; absent: α_u everywhere.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -45,8 +46,10 @@ impl EffectSpec for ConductionSpec {
     }
 }
 
+/// The artificial conductivity, with each particle's heating rate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Conduction {
+    /// α_u, or the switch's upper bound when α_u varies per particle.
     pub alpha: f64,
     switch: Option<ConductionSwitch>,
     /// Each particle's conduction heating rate (output `du_conduction`).

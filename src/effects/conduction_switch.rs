@@ -17,7 +17,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConductionSwitchSpec {
+    /// α_min, the value α_u decays toward.
     pub alpha_min: f64,
+    /// σ of the decay time τ = h/(σ c) (0.1 by default).
     #[serde(default = "default_decay")]
     pub decay: f64,
 }
@@ -27,6 +29,7 @@ fn default_decay() -> f64 {
 }
 
 impl ConductionSwitchSpec {
+    /// The first rule the switch breaks, given the conduction's `alpha`, as (key, reason).
     pub fn validate(&self, alpha: f64) -> Result<(), (String, String)> {
         super::switch::validate(self.alpha_min, alpha, self.decay)
     }
@@ -45,6 +48,7 @@ impl ConductionSwitchSpec {
     }
 }
 
+/// The conduction's switch: each particle's α_u and the ∇²u that drives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConductionSwitch {
     bounds: Bounds,

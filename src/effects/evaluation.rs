@@ -6,6 +6,7 @@
 /// When and for whom the rates are evaluated.
 #[derive(Clone, Copy, Debug)]
 pub struct Evaluation<'a> {
+    /// The time of the evaluation.
     pub t: f64,
     since: Since<'a>,
 }

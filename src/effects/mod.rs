@@ -46,21 +46,26 @@ registry! {
 /// What a scene table is checked against and built with.
 #[derive(Clone, Copy, Debug)]
 pub struct Context<'a> {
+    /// The scene's dimension D.
     pub dim: usize,
+    /// The scene's materials.
     pub materials: &'a Materials,
 }
 
 /// Why a file an effect's table names (a mechanism) could not be used.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FileError {
+    /// The file's path, joined to the scene's folder.
     pub file: PathBuf,
     /// The key inside the file ("" for the whole file).
     pub key: String,
+    /// What is wrong with it.
     pub reason: String,
 }
 
 /// An effect's scene table, `[effects.<name>]`.
 pub trait EffectSpec: Clone + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned {
+    /// The effect the table builds.
     type Effect: Effect;
     /// Reads the files the table names, relative to the scene's `folder`,
     /// into the table (so that the scene's hash covers them).
@@ -111,12 +116,15 @@ pub fn reacting_material(
 
 /// A pair i–j of the force pass, as the pair terms see it.
 pub struct Pair<'a, const D: usize> {
+    /// The particle the pair's terms are summed for (a real one).
     pub i: usize,
     /// May be a wall's mirror particle (j ≥ N); `source_j` is the particle it copies.
     pub j: usize,
     /// c_i and ρ_i, read once per particle rather than once per pair.
     pub c_i: f64,
+    /// ρ_i, read once per particle like c_i.
     pub rho_i: f64,
+    /// r = |x_i − x_j|, the pair's distance.
     pub r: f64,
     /// r̂_ij = (x_i − x_j)/r.
     pub unit: Vector<D>,
@@ -126,7 +134,9 @@ pub struct Pair<'a, const D: usize> {
     pub w: f64,
     /// ∂W/∂r at h_i and at h_j.
     pub f_i: f64,
+    /// ∂W/∂r at h_j.
     pub f_j: f64,
+    /// The particles of the pass: the N real ones, then the walls' mirrors.
     pub particles: &'a Particles<D>,
     pub(crate) mirror_sources: &'a [u32],
 }
@@ -149,16 +159,22 @@ impl<const D: usize> Pair<'_, D> {
 /// (the viscosity's, with its β, replaces it).
 #[derive(Clone, Copy, Debug)]
 pub struct PairForce {
+    /// dv_i/dt −= m_j push r̂_ij.
     pub push: f64,
+    /// de_i/dt += m_j heat w.
     pub heat: f64,
+    /// The pair's signal speed for the Courant condition.
     pub signal: f64,
 }
 
 /// A quantity of a particle that is not physical.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fault {
+    /// What is unphysical, e.g. "mass fraction".
     pub quantity: &'static str,
+    /// Its value (NaN when there is none to report).
     pub value: f64,
+    /// Why it is not physical.
     pub reason: &'static str,
 }
 

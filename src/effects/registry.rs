@@ -10,7 +10,10 @@ macro_rules! registry {
         #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
         #[serde(deny_unknown_fields)]
         pub struct EffectsSpec {
-            $(pub $name: Option<$spec>,)*
+            $(
+                /// The effect's table, `[effects.<field name>]`; `None`: not simulated.
+                pub $name: Option<$spec>,
+            )*
         }
 
         /// Every effect a scene can switch on, each present or not.

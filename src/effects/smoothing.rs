@@ -43,8 +43,10 @@ impl EffectSpec for AdaptiveSmoothingSpec {
 /// Iterations before a particle's h is declared unsolvable.
 pub const MAX_ITERATIONS: usize = 60;
 
+/// The adaptive smoothing length: solves each particle's h with its density.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AdaptiveSmoothing {
+    /// Relative change of h at which the iteration stops.
     pub tolerance: f64,
     /// Newton iterations over the run.
     iterations: u64,

@@ -9,7 +9,9 @@ use crate::particles::CHUNK;
 /// The coefficient moves over [min, max].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
+    /// The lower bound, toward which the coefficient decays.
     pub min: f64,
+    /// The upper bound, toward which the source drives it.
     pub max: f64,
 }
 
@@ -53,6 +55,7 @@ pub fn relax(alpha: f64, dt: f64, decay_rate: f64, source: f64, bounds: Bounds) 
 /// previous force pass measured.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Coefficients {
+    /// α_i of each particle, in the particles' order.
     pub alpha: Vec<f64>,
 }
 

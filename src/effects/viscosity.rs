@@ -14,7 +14,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ViscositySpec {
+    /// α, the viscosity coefficient (the largest α_i with a `switch`).
     pub alpha: f64,
+    /// β, the coefficient of −w_ij in the signal speed.
     pub beta: f64,
     /// A time-dependent α_i instead of one α; absent: α everywhere.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -48,9 +50,12 @@ impl EffectSpec for ViscositySpec {
     }
 }
 
+/// The artificial viscosity: Π_ij in the pair force, and the pairs' signal speed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Viscosity {
+    /// α, or the switch's upper bound when α varies per particle.
     pub alpha: f64,
+    /// β of the signal speed v_sig = c_i + c_j − β w_ij.
     pub beta: f64,
     switch: Option<ViscositySwitch>,
     approaching_pairs: u64,

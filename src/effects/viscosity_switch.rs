@@ -32,13 +32,19 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ViscositySwitchSpec {
+    /// Morris & Monaghan: α rises with the convergence −∇·v and decays elsewhere.
     MorrisMonaghan {
+        /// α_min, the value α decays toward.
         alpha_min: f64,
+        /// σ of the decay time τ = h/(σ c) (0.1 by default).
         #[serde(default = "morris_monaghan_decay")]
         decay: f64,
     },
+    /// Cullen & Dehnen: α rises at once to α_loc where the flow starts to converge.
     CullenDehnen {
+        /// α_min, the lowest α.
         alpha_min: f64,
+        /// ℓ of the decay time τ = H / (2ℓ v_sig) (0.05 by default).
         #[serde(default = "cullen_dehnen_decay")]
         decay: f64,
     },
@@ -53,6 +59,7 @@ fn cullen_dehnen_decay() -> f64 {
 }
 
 impl ViscositySwitchSpec {
+    /// The first rule the switch breaks, given the viscosity's `alpha`, as (key, reason).
     pub fn validate(&self, alpha: f64) -> Result<(), (String, String)> {
         let (alpha_min, decay) = self.parameters();
         super::switch::validate(alpha_min, alpha, decay)
@@ -91,6 +98,7 @@ enum Rule {
     CullenDehnen,
 }
 
+/// The viscosity's switch: each particle's α_i and the flow that drives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViscositySwitch {
     rule: Rule,

@@ -21,7 +21,9 @@ use super::jwl::Jwl;
 pub struct CjState {
     /// D, the speed of the front into the explosive at rest.
     pub detonation_speed: f64,
+    /// Pressure of the products.
     pub p: f64,
+    /// Density of the products.
     pub rho: f64,
     /// Particle velocity behind the front, lab frame, explosive at rest.
     pub u: f64,
@@ -34,23 +36,41 @@ pub struct CjState {
 /// Why there is no CJ state or Taylor wave for the given data.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum CjError {
+    /// A JWL parameter out of its range.
     #[error("JWL parameter {name} must be {requirement}, got {value}")]
     InvalidParameter {
+        /// The parameter's key (`a`, `r1`, `omega`, ...).
         name: &'static str,
+        /// The range it must lie in.
         requirement: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// The detonation energy e₀ is not positive and finite.
     #[error("detonation energy e0 must be positive and finite, got {value}")]
-    InvalidEnergy { value: f64 },
+    InvalidEnergy {
+        /// The e₀ given.
+        value: f64,
+    },
+    /// No CJ point: no Rayleigh line from the unreacted state touches the Hugoniot.
     #[error("no Rayleigh line from the unreacted state is tangent to the products' Hugoniot")]
     NoTangency,
+    /// The CJ isentrope has no real sound speed, or u + c does not fall with ρ,
+    /// where the Taylor wave needs it.
     #[error(
         "the CJ isentrope is unusable at rho = {rho}: no real sound speed, or u + c not \
          decreasing with rho"
     )]
-    BadIsentrope { rho: f64 },
+    BadIsentrope {
+        /// The density at which it fails.
+        rho: f64,
+    },
+    /// The Taylor wave expands to the density floor without the products stopping.
     #[error("the Taylor wave does not bring the products to rest above rho = {rho}")]
-    NoPlateau { rho: f64 },
+    NoPlateau {
+        /// The density below the floor that ended the integration.
+        rho: f64,
+    },
 }
 
 /// Grid points in the scan of the Hugoniot for brackets of the CJ point.

@@ -52,12 +52,14 @@ pub const NOT_CONVERGED: &str = "the pressure-temperature equilibrium of its unr
 pub struct Equilibrium {
     /// The materials of the two phases, by name: JWL, each with c_v.
     pub unreacted: String,
+    /// The products' material, by name.
     pub products: String,
     /// q, the heat of reaction per unit mass: e_u = e_JWL,u(v_u, T) + q.
     pub q: f64,
 }
 
 impl Equilibrium {
+    /// The first parameter that is out of range, as (key, reason).
     pub fn validate(&self) -> Result<(), (String, String)> {
         if !self.q.is_finite() {
             return Err(("q".into(), format!("must be finite (got {})", self.q)));
@@ -69,19 +71,28 @@ impl Equilibrium {
 /// The mixture with its phases resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mixture {
+    /// The unreacted phase's JWL (with c_v).
     pub unreacted: Jwl,
+    /// The products' JWL (with c_v).
     pub products: Jwl,
+    /// The heat of reaction per unit mass.
     pub q: f64,
 }
 
 /// The phases in equilibrium. Energies per unit mass in the products' frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Phases {
+    /// Specific volume of the unreacted phase.
     pub v_unreacted: f64,
+    /// Specific volume of the products.
     pub v_products: f64,
+    /// Specific internal energy of the unreacted phase, q included.
     pub e_unreacted: f64,
+    /// Specific internal energy of the products.
     pub e_products: f64,
+    /// The common temperature.
     pub t: f64,
+    /// The phases' pressures, equal to round-off, averaged by mass fraction.
     pub p: f64,
     /// The frozen mixture's sound speed.
     pub c: f64,

@@ -9,6 +9,8 @@
 use super::{EosOutput, MaterialState};
 use serde::{Deserialize, Serialize};
 
+/// An ideal-gas mixture, `eos = { kind = "gas_mixture" }`: no parameters, the
+/// state brings the composition.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GasMixture {}
@@ -25,6 +27,7 @@ pub struct MixtureProperties {
 }
 
 impl MixtureProperties {
+    /// T = (e − Σ Y_k e_k) / Σ Y_k c_v,k at specific internal energy `e`.
     #[inline]
     pub fn temperature(&self, e: f64) -> f64 {
         (e - self.chemical_energy) / self.cv
@@ -32,6 +35,7 @@ impl MixtureProperties {
 }
 
 impl GasMixture {
+    /// p = ρ R_mix T, and c with γ = 1 + R_mix / c_v, at the state's composition.
     #[inline]
     pub fn evaluate(&self, state: &MaterialState) -> EosOutput {
         let mixture = &state.mixture;
@@ -43,6 +47,7 @@ impl GasMixture {
         }
     }
 
+    /// T at the state's energy and composition.
     pub fn temperature(&self, state: &MaterialState) -> f64 {
         state.mixture.temperature(state.e)
     }

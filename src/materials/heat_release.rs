@@ -7,9 +7,11 @@
 use super::{EosOutput, IdealGas, MaterialState};
 use serde::{Deserialize, Serialize};
 
+/// A heat-releasing gas, `eos = { kind = "heat_release", gamma = ..., q = ... }`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HeatRelease {
+    /// γ, the adiabatic index.
     pub gamma: f64,
     /// q, the heat of reaction per unit mass.
     pub q: f64,
@@ -24,6 +26,7 @@ impl HeatRelease {
         }
     }
 
+    /// p and c of the ideal gas at the thermal energy e + λq.
     #[inline]
     pub fn evaluate(&self, state: &MaterialState) -> EosOutput {
         let thermal = MaterialState {
@@ -38,6 +41,7 @@ impl HeatRelease {
         self.gas().energy_for_pressure(rho, p)
     }
 
+    /// The first parameter that is out of range, as (key, reason).
     pub fn validate(&self) -> Result<(), (String, String)> {
         self.gas().validate()?;
         if !(self.q >= 0.0 && self.q.is_finite()) {

@@ -7,9 +7,11 @@ use serde::{Deserialize, Serialize};
 /// The largest γ accepted: real gases lie between 1 and 5/3.
 pub const MAX_GAMMA: f64 = 10.0;
 
+/// An ideal gas, `eos = { kind = "ideal_gas", gamma = ... }`, optionally with `cv`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IdealGas {
+    /// γ, the adiabatic index (1 < γ ≤ `MAX_GAMMA`).
     pub gamma: f64,
     /// c_v, for the temperature (none: the gas has no temperature).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -17,6 +19,7 @@ pub struct IdealGas {
 }
 
 impl IdealGas {
+    /// p = (γ − 1) ρ e and c = √(γp/ρ), zero where p < 0.
     #[inline]
     pub fn evaluate(&self, state: &MaterialState) -> EosOutput {
         let p = (self.gamma - 1.0) * state.rho * state.e;
@@ -26,14 +29,17 @@ impl IdealGas {
         }
     }
 
+    /// T = e / c_v, given c_v.
     pub fn temperature(&self, state: &MaterialState) -> Option<f64> {
         self.cv.map(|cv| state.e / cv)
     }
 
+    /// The specific internal energy that gives pressure `p` at density `rho`.
     pub fn energy_for_pressure(&self, rho: f64, p: f64) -> f64 {
         p / ((self.gamma - 1.0) * rho)
     }
 
+    /// The first parameter that is out of range, as (key, reason).
     pub fn validate(&self) -> Result<(), (String, String)> {
         if !(self.gamma > 1.0 && self.gamma.is_finite()) {
             return Err((

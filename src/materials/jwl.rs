@@ -12,13 +12,20 @@
 use super::{EosOutput, MaterialState};
 use serde::{Deserialize, Serialize};
 
+/// Jones–Wilkins–Lee parameters (`kind = "jwl"`) of the module's formula, in
+/// SI units as in `TNT`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Jwl {
+    /// A, the coefficient of the e^(−R₁V) term (Pa).
     pub a: f64,
+    /// B, the coefficient of the e^(−R₂V) term (Pa); negative in an unreacted fit.
     pub b: f64,
+    /// R₁, the decay rate of the A term in V (dimensionless).
     pub r1: f64,
+    /// R₂, the decay rate of the B term in V (dimensionless).
     pub r2: f64,
+    /// ω, the Grüneisen coefficient of the ωρe term (dimensionless).
     pub omega: f64,
     /// Density of the unreacted explosive, the reference of V.
     pub rho0: f64,
@@ -55,6 +62,7 @@ impl Jwl {
         (p, -dp_dv * v / rho)
     }
 
+    /// p at density ρ and specific internal energy e.
     #[inline]
     pub fn pressure(&self, rho: f64, e: f64) -> f64 {
         self.cold(rho).0 + self.omega * rho * e
@@ -74,6 +82,7 @@ impl Jwl {
         (p, dcold_drho + self.omega * e + p * self.omega / rho)
     }
 
+    /// The specific internal energy that gives pressure `p` at density `rho`.
     pub fn energy_for_pressure(&self, rho: f64, p: f64) -> f64 {
         (p - self.cold(rho).0) / (self.omega * rho)
     }
@@ -105,6 +114,7 @@ impl Jwl {
 }
 
 impl Jwl {
+    /// p and c at the state's (ρ, e); c is zero where c² < 0.
     #[inline]
     pub fn evaluate(&self, state: &MaterialState) -> EosOutput {
         let (p, c2) = self.pressure_and_sound_speed_squared(state.rho, state.e);

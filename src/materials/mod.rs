@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 /// What an EOS is evaluated at.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialState {
+    /// Density.
     pub rho: f64,
     /// Specific internal energy.
     pub e: f64,
@@ -37,6 +38,8 @@ pub struct MaterialState {
 }
 
 impl MaterialState {
+    /// The state at density `rho` and specific internal energy `e`, unreacted
+    /// (λ = 0) and with default (zero) mixture properties.
     pub fn new(rho: f64, e: f64) -> Self {
         Self {
             rho,
@@ -50,7 +53,9 @@ impl MaterialState {
 /// What an EOS gives: pressure and sound speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EosOutput {
+    /// Pressure.
     pub p: f64,
+    /// Sound speed.
     pub c: f64,
 }
 
@@ -58,12 +63,19 @@ pub struct EosOutput {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Eos {
+    /// `kind = "ideal_gas"`: p = (γ − 1) ρ e.
     IdealGas(IdealGas),
+    /// `kind = "jwl"`: Jones–Wilkins–Lee products (or an unreacted explosive's fit).
     Jwl(Jwl),
+    /// `kind = "unreacted"`: solid explosive stiffened by its products' EOS.
     Unreacted(Unreacted),
+    /// `kind = "reacting"`: unreacted explosive and products mixed by the reacted fraction.
     Reacting(Reacting),
+    /// `kind = "heat_release"`: a polytropic gas that releases heat as it reacts.
     HeatRelease(HeatRelease),
+    /// `kind = "equilibrium"`: unreacted and products phases in p-T equilibrium.
     Equilibrium(Equilibrium),
+    /// `kind = "gas_mixture"`: an ideal-gas mixture of the kinetics' species.
     GasMixture(GasMixture),
 }
 
@@ -71,7 +83,9 @@ pub enum Eos {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
+    /// The name regions and other materials refer to it by.
     pub name: String,
+    /// Its equation of state.
     pub eos: Eos,
 }
 
@@ -106,8 +120,11 @@ enum Model {
 /// unreacted state (ρ₀, e₀) it detonates from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Explosive {
+    /// The products' JWL.
     pub products: Jwl,
+    /// Density of the unreacted explosive (also the products' JWL ρ₀).
     pub rho0: f64,
+    /// Specific internal energy of the explosive at rest: its detonation energy.
     pub e0: f64,
 }
 
@@ -227,10 +244,12 @@ impl Materials {
         })
     }
 
+    /// The number of materials (their ids are `0..len`).
     pub fn len(&self) -> usize {
         self.specs.len()
     }
 
+    /// Whether there are no materials (never: `new` requires at least one).
     pub fn is_empty(&self) -> bool {
         self.specs.is_empty()
     }
@@ -240,10 +259,12 @@ impl Materials {
         self.specs.iter().position(|s| s.name == name)
     }
 
+    /// The name of material `id`.
     pub fn name(&self, id: usize) -> &str {
         &self.specs[id].name
     }
 
+    /// The EOS of material `id` as its spec gives it.
     pub fn eos(&self, id: usize) -> &Eos {
         &self.specs[id].eos
     }

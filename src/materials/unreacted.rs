@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+/// An unreacted explosive,
+/// `eos = { kind = "unreacted", products = "...", rho0 = ..., e0 = ... }`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Unreacted {
@@ -15,6 +17,8 @@ pub struct Unreacted {
     pub products: String,
     /// The explosive's initial density and specific internal energy.
     pub rho0: f64,
+    /// The initial specific internal energy: the detonation energy, in the
+    /// products' frame.
     pub e0: f64,
 }
 
@@ -25,6 +29,7 @@ impl Unreacted {
         (products - initial).max(0.0)
     }
 
+    /// The first parameter that is out of range, as (key, reason).
     pub fn validate(&self) -> Result<(), (String, String)> {
         if !(self.rho0 > 0.0 && self.rho0.is_finite()) {
             return Err((

@@ -32,6 +32,13 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
     if let Some(last) = reaction_profile(outcome) {
         plots::reaction_plot(dir, "reaction_zone", last, &label)?;
     }
+    if let Some(profile) = field_profile(outcome) {
+        plots::field_plot(dir, "field", &outcome.largest_final, profile, &label)?;
+    }
+    if !outcome.peaks.is_empty() {
+        let levels = outcome.profiles.last().map_or(&[][..], |p| &p.levels[..]);
+        plots::peak_plot(dir, "peaks", &outcome.peaks, levels, &label)?;
+    }
     if let Some(d_cj) = detonation_speed_cj(outcome) {
         let series: Vec<Series> = variant_names(outcome)
             .into_iter()
@@ -91,6 +98,14 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
 }
 
 /// The last profile of the largest case, where it carries the reacted fraction.
+/// The end time's radial profile of a 2D or 3D study, shown beside the
+/// picture of its particles.
+fn field_profile(outcome: &StudyOutcome) -> Option<&crate::study::Profile> {
+    (outcome.largest_final.dim >= 2)
+        .then(|| outcome.profiles.last())
+        .flatten()
+}
+
 fn reaction_profile(outcome: &StudyOutcome) -> Option<&crate::study::Profile> {
     outcome.profiles.last().filter(|p| !p.reacted.is_empty())
 }
@@ -362,6 +377,27 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
         "Profiles of the largest case ({} particles, kernel {}) against the exact solution.\n",
         outcome.largest.summary.particles, outcome.largest.kernel
     );
+    if field_profile(outcome).is_some() {
+        let slice = match outcome.largest_final.dim {
+            3 => " (a slice through the middle, half a smoothing length thick)",
+            _ => "",
+        };
+        let _ = writeln!(
+            page,
+            "![the particles coloured by density]({}/field.png)\n\nThe largest case's particles \
+             at the end time{slice}, coloured by density, beside the radial density profile.\n",
+            spec.name
+        );
+    }
+    if !outcome.peaks.is_empty() {
+        let _ = writeln!(
+            page,
+            "![peaks against time]({}/peaks.png)\n\nThe largest density, speed and pressure over \
+             the particles at each output time, one line per particle count, with the reference's \
+             levels (a detonation's CJ state) dashed: how the peaks converge in time.\n",
+            spec.name
+        );
+    }
     if !outcome.variant_profiles.is_empty() {
         let _ = writeln!(
             page,

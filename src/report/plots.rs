@@ -13,10 +13,14 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+mod pictures;
+
 use super::{PlotLabel, Series};
 use crate::exact::reference::Level;
 use crate::io::{write_atomic, WriteError};
-use crate::study::Profile;
+use crate::snapshot::Snapshot;
+use crate::study::{PeakHistory, Profile};
+use pictures::{FieldFigure, PeakFigure};
 
 /// Why a plot could not be written: the plot or file and the reason.
 #[derive(Debug, thiserror::Error)]
@@ -59,6 +63,10 @@ const FONT: &str = "sans-serif";
 const PROFILE_SIZE: (u32, u32) = (1200, 450);
 const LOGLOG_SIZE: (u32, u32) = (800, 600);
 const PANELS: [&str; 3] = ["density ρ", "velocity v", "pressure p"];
+/// The most times one row of profile panels shows.
+const TIMES_PER_ROW: usize = 4;
+/// A row's height in a figure of several rows of panels.
+const ROW_HEIGHT: u32 = 330;
 const EXACT: RGBColor = RGBColor(220, 0, 0);
 /// Okabe–Ito colours, told apart with colour blindness too.
 const SERIES_COLOURS: [RGBColor; 7] = [
@@ -201,9 +209,57 @@ pub fn level_plot(
     write_figure(dir, stem, &figure)
 }
 
+/// Writes `<dir>/<stem>.png` and `<dir>/<stem>.svg`: a 2D blast's particles (a slice through
+/// the middle of a 3D one) coloured by density with a colour bar, beside the radial density
+/// `profile` against the exact solution.
+pub fn field_plot(
+    dir: &Path,
+    stem: &str,
+    snapshot: &Snapshot,
+    profile: &Profile,
+    label: &PlotLabel,
+) -> Result<(), PlotError> {
+    if snapshot.dim < 2 || snapshot.is_empty() {
+        return Err(PlotError::NoProfiles { stem: stem.into() });
+    }
+    write_figure(
+        dir,
+        stem,
+        &FieldFigure {
+            snapshot,
+            profile,
+            label,
+        },
+    )
+}
+
+/// Writes `<dir>/<stem>.png` and `<dir>/<stem>.svg`: the largest ρ, |v| and p of each case
+/// against time, a line per particle count, with `levels` (e.g. the CJ state) dashed.
+pub fn peak_plot(
+    dir: &Path,
+    stem: &str,
+    peaks: &[PeakHistory],
+    levels: &[Level],
+    label: &PlotLabel,
+) -> Result<(), PlotError> {
+    if peaks.is_empty() {
+        return Err(PlotError::NoProfiles { stem: stem.into() });
+    }
+    write_figure(
+        dir,
+        stem,
+        &PeakFigure {
+            peaks,
+            levels,
+            label,
+        },
+    )
+}
+
 /// A picture that can be drawn on any plotters backend.
 trait Figure {
-    const SIZE: (u32, u32);
+    /// Width and height in pixels.
+    fn size(&self) -> (u32, u32);
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<()>
     where
@@ -220,7 +276,7 @@ fn write_figure<F: Figure>(dir: &Path, stem: &str, figure: &F) -> Result<(), Plo
     // BitMapBackend picks the encoder from the extension, so the temporary name ends in .png.
     let png = dir.join(format!("{stem}.png"));
     let temporary = dir.join(format!(".{stem}.{}.tmp.png", std::process::id()));
-    let written = paint(BitMapBackend::new(&temporary, F::SIZE), figure)
+    let written = paint(BitMapBackend::new(&temporary, figure.size()), figure)
         .map_err(|DrawFailure(reason)| PlotError::Draw {
             path: png.clone(),
             reason,
@@ -239,12 +295,12 @@ fn write_figure<F: Figure>(dir: &Path, stem: &str, figure: &F) -> Result<(), Plo
 
     let svg_path = dir.join(format!("{stem}.svg"));
     let mut svg = String::new();
-    paint(SVGBackend::with_string(&mut svg, F::SIZE), figure).map_err(|DrawFailure(reason)| {
-        PlotError::Draw {
+    paint(SVGBackend::with_string(&mut svg, figure.size()), figure).map_err(
+        |DrawFailure(reason)| PlotError::Draw {
             path: svg_path.clone(),
             reason,
-        }
-    })?;
+        },
+    )?;
     Ok(write_atomic(&svg_path, svg.as_bytes())?)
 }
 
@@ -369,10 +425,22 @@ impl ProfileFigure<'_> {
         key
     }
 
+    /// The profiles each row of panels shows: a time series is split into
+    /// rows of a few times each (small multiples), so that no panel is crowded.
+    fn rows(&self) -> Vec<Range<usize>> {
+        let n = self.profiles.len();
+        let rows = n.div_ceil(TIMES_PER_ROW).max(1);
+        let per_row = n.div_ceil(rows);
+        (0..rows)
+            .map(|r| r * per_row..((r + 1) * per_row).min(n))
+            .collect()
+    }
+
     fn draw_panel<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         panel: usize,
+        shown: Range<usize>,
         x_range: Range<f64>,
     ) -> Drawn<()>
     where
@@ -380,19 +448,23 @@ impl ProfileFigure<'_> {
     {
         // Rows are (coordinate, ρ, v, p), so panel k plots column k + 1.
         let column = panel + 1;
+        // several profiles: the particles over thin exact lines, so both stay legible
+        let crowded = self.profiles.len() > 1;
+        let exact = EXACT.stroke_width(if crowded { 1 } else { 2 });
         let content = Panel {
             caption: PANELS[panel],
             x_desc: self.profiles[0].coordinate,
-            dots: self
-                .profiles
-                .iter()
-                .enumerate()
-                .map(|(i, p)| (finite(&p.particles, column).collect(), self.colour(i)))
+            dots: shown
+                .clone()
+                .map(|i| {
+                    (
+                        finite(&self.profiles[i].particles, column).collect(),
+                        self.colour(i),
+                    )
+                })
                 .collect(),
-            exact: self
-                .profiles
-                .iter()
-                .map(|p| finite(&p.exact, column).collect())
+            lines: shown
+                .map(|i| (finite(&self.profiles[i].exact, column).collect(), exact))
                 .collect(),
             levels: self
                 .levels()
@@ -400,19 +472,23 @@ impl ProfileFigure<'_> {
                 .filter(|l| l.panel == panel)
                 .map(|l| (l.value, self.level_colour(l)))
                 .collect(),
+            dots_on_top: crowded,
         };
         draw_panel(area, &content, x_range)
     }
 }
 
-/// What one linear panel shows: dots per series in their colours, exact
-/// lines in red over them, and dashed horizontal levels.
+/// What one linear panel shows: dots per series in their colours, lines
+/// (the exact solution, a series' trend) and dashed horizontal levels. Lines
+/// go over the dots (where they agree the line stays visible) unless
+/// `dots_on_top`, for crowded panels where the particles are what is looked at.
 struct Panel<'a> {
     caption: &'a str,
     x_desc: &'a str,
     dots: Vec<(Vec<(f64, f64)>, RGBColor)>,
-    exact: Vec<Vec<(f64, f64)>>,
+    lines: Vec<(Vec<(f64, f64)>, ShapeStyle)>,
     levels: Vec<(f64, RGBColor)>,
+    dots_on_top: bool,
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -428,7 +504,7 @@ where
             .dots
             .iter()
             .flat_map(|(dots, _)| dots)
-            .chain(panel.exact.iter().flatten())
+            .chain(panel.lines.iter().flat_map(|(line, _)| line))
             .map(|xy| xy.1)
             .chain(panel.levels.iter().map(|l| l.0)),
     );
@@ -453,6 +529,9 @@ where
         .light_line_style(FINE_GRID)
         .draw()?;
 
+    if panel.dots_on_top {
+        draw_lines(&mut chart, &panel.lines)?;
+    }
     for (dots, colour) in &panel.dots {
         // Dots on the same pixel look like one, so each is drawn once: that changes nothing
         // on screen and keeps the SVG of a million-particle run small.
@@ -468,9 +547,8 @@ where
                 .map(|xy| Circle::new(xy, PARTICLE_RADIUS, style)),
         )?;
     }
-    // Exact lines go over the dots: where they agree, the line is what should stay visible.
-    for exact in &panel.exact {
-        draw_line(&mut chart, exact, EXACT.stroke_width(2))?;
+    if !panel.dots_on_top {
+        draw_lines(&mut chart, &panel.lines)?;
     }
     for &(value, colour) in &panel.levels {
         chart.draw_series(DashedLineSeries::new(
@@ -484,7 +562,13 @@ where
 }
 
 impl Figure for ProfileFigure<'_> {
-    const SIZE: (u32, u32) = PROFILE_SIZE;
+    fn size(&self) -> (u32, u32) {
+        let (width, height) = PROFILE_SIZE;
+        match self.rows().len() as u32 {
+            1 => (width, height),
+            rows => (width, 60 + rows * ROW_HEIGHT),
+        }
+    }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<()>
     where
@@ -508,8 +592,11 @@ impl Figure for ProfileFigure<'_> {
                 .flat_map(|p| p.particles.iter().chain(&p.exact))
                 .map(|row| row[0]),
         );
-        for (panel, area) in panels.split_evenly((1, 3)).iter().enumerate() {
-            self.draw_panel(area, panel, x_range.clone())?;
+        let rows = self.rows();
+        let areas = panels.split_evenly((rows.len(), 3));
+        for (k, area) in areas.iter().enumerate() {
+            let (row, panel) = (k / 3, k % 3);
+            self.draw_panel(area, panel, rows[row].clone(), x_range.clone())?;
         }
         draw_key(&strip, &key, font, (0, key_top), false)
     }
@@ -595,7 +682,9 @@ where
 }
 
 impl Figure for LogLogFigure<'_> {
-    const SIZE: (u32, u32) = LOGLOG_SIZE;
+    fn size(&self) -> (u32, u32) {
+        LOGLOG_SIZE
+    }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<()>
     where
@@ -682,7 +771,9 @@ struct ReactionFigure<'a> {
 }
 
 impl Figure for ReactionFigure<'_> {
-    const SIZE: (u32, u32) = (1000, 450);
+    fn size(&self) -> (u32, u32) {
+        (1000, 450)
+    }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<()>
     where
@@ -740,20 +831,22 @@ impl Figure for ReactionFigure<'_> {
                 caption: PANELS[2],
                 x_desc: profile.coordinate,
                 dots: vec![(finite(&profile.particles, 3).collect(), BLACK)],
-                exact: vec![finite(&profile.exact, 3).collect()],
+                lines: vec![(finite(&profile.exact, 3).collect(), EXACT.stroke_width(2))],
                 levels: profile
                     .levels
                     .iter()
                     .filter(|l| l.panel == 2)
                     .map(|l| (l.value, colour(&l.name)))
                     .collect(),
+                dots_on_top: false,
             },
             Panel {
                 caption: "reacted fraction λ",
                 x_desc: profile.coordinate,
                 dots: vec![(pairs(&profile.reacted), BLACK)],
-                exact: vec![pairs(&profile.reacted_exact)],
+                lines: vec![(pairs(&profile.reacted_exact), EXACT.stroke_width(2))],
                 levels: Vec::new(),
+                dots_on_top: false,
             },
         ];
         for (area, content) in panels.split_evenly((1, 2)).iter().zip(&contents) {
@@ -789,7 +882,9 @@ impl LevelFigure<'_> {
 }
 
 impl Figure for LevelFigure<'_> {
-    const SIZE: (u32, u32) = LOGLOG_SIZE;
+    fn size(&self) -> (u32, u32) {
+        LOGLOG_SIZE
+    }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<()>
     where
@@ -998,6 +1093,22 @@ fn quietest_corner(
 /// plotters widens a thick line by mitring every corner, and where a line doubles back (up a
 /// jump and straight down again, like the exact solution at a detonation front) the mitre
 /// becomes a spike right across the plot.
+fn draw_lines<DB, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    lines: &[(Vec<(f64, f64)>, ShapeStyle)],
+) -> Drawn<()>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (line, style) in lines {
+        draw_line(chart, line, *style)?;
+    }
+    Ok(())
+}
+
 fn draw_line<DB, X, Y>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
     points: &[(f64, f64)],

@@ -11,18 +11,26 @@ use rayon::prelude::*;
 /// A time step below this fraction of the first finite one counts as a collapse.
 const COLLAPSE_FRACTION: f64 = 1e-8;
 
+/// Why a run stopped: the first particle whose state is not physical, or
+/// the time-step or run limit that stopped it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
     "step {step}, t = {time:e}: particle {particle} (material `{material}`): {quantity} = {value:e} ({reason})"
 )]
 pub struct Breakdown {
+    /// The number of steps taken when the run stopped.
     pub step: u64,
+    /// The time the run stopped at.
     pub time: f64,
+    /// The particle at fault (or the one limiting the step).
     pub particle: usize,
     /// The name of the particle's material.
     pub material: String,
+    /// The quantity at fault (`rho`, `e`, `p`, `dt`, …).
     pub quantity: &'static str,
+    /// The quantity's value.
     pub value: f64,
+    /// What is wrong with it.
     pub reason: &'static str,
 }
 

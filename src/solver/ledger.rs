@@ -20,7 +20,9 @@ pub(super) struct WallPush<const D: usize> {
 /// The extremes and the wall impulses of a run so far.
 #[derive(Clone, Copy, Debug)]
 pub struct Ledger<const D: usize> {
+    /// The lowest density any particle reached so far.
     pub min_rho: f64,
+    /// The lowest specific internal energy any particle reached so far.
     pub min_e: f64,
     /// ∫ F_wall dt.
     pub wall_impulse: Vector<D>,
@@ -79,6 +81,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.ledger.min_e = self.ledger.min_e.min(lowest(&p.e));
     }
 
+    /// The extremes and wall impulses of the run so far.
     pub fn ledger(&self) -> Ledger<D> {
         self.ledger
     }

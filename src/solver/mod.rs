@@ -142,19 +142,26 @@ impl TimeStepControl {
     }
 }
 
+/// What the solver is set up with: the box, the kernel, η, the materials
+/// and the time-step control.
 #[derive(Clone, Debug)]
 pub struct SolverConfig<const D: usize> {
+    /// The simulation box.
     pub domain: Domain<D>,
+    /// The smoothing kernel.
     pub kernel: Kernel<D>,
     /// h = η (m/ρ)^(1/D).
     pub eta: f64,
+    /// The materials, indexed by `Particles::material`.
     pub materials: Materials,
+    /// The time-step criteria and limits.
     pub time_step: TimeStepControl,
 }
 
 /// Wall-clock seconds spent in each phase of the step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseTimings {
+    /// Keeping, checking and rebuilding the neighbour list.
     pub neighbors: f64,
     /// The density pass, with the EOS.
     pub density: f64,
@@ -162,6 +169,7 @@ pub struct PhaseTimings {
     pub forces: f64,
     /// The effects' own passes (a reaction's).
     pub effects: f64,
+    /// The leapfrog's kicks and drifts, and the bookkeeping between steps.
     pub integration: f64,
 }
 
@@ -177,11 +185,14 @@ impl PhaseTimings {
         }
     }
 
+    /// The seconds spent in all phases together.
     pub fn total(&self) -> f64 {
         self.neighbors + self.density + self.forces + self.effects + self.integration
     }
 }
 
+/// The SPH solver: the particles, the effects acting on them, and the
+/// leapfrog that advances them in time.
 pub struct Solver<const D: usize, E: Effect = Registered> {
     config: SolverConfig<D>,
     effects: E,
@@ -273,10 +284,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         Ok(solver)
     }
 
+    /// The particles at the current time.
     pub fn particles(&self) -> &Particles<D> {
         &self.particles
     }
 
+    /// The current time.
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -292,10 +305,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.particle_steps
     }
 
+    /// The wall-clock seconds spent so far in each phase.
     pub fn timings(&self) -> PhaseTimings {
         self.timings
     }
 
+    /// How many times the neighbour list was built, from the set-up on.
     pub fn neighbor_list_builds(&self) -> u64 {
         self.neighbor_list_builds
     }
@@ -331,6 +346,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .collect()
     }
 
+    /// What the solver was set up with.
     pub fn config(&self) -> &SolverConfig<D> {
         &self.config
     }
@@ -588,7 +604,10 @@ fn close_steps<const D: usize>(
 /// A pass of the rate evaluation, for [`Solver::rerun`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pass {
+    /// The density pass: ρ, h and Ω, with the EOS.
     Density,
+    /// The force pass: accelerations, energy rates and signal speeds, with
+    /// the effects' pair terms.
     Forces,
 }
 

@@ -33,7 +33,9 @@ pub trait StiffSystem {
 /// Substeps of an integration: taken, and rejected by the error test.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Substeps {
+    /// Substeps accepted.
     pub taken: u64,
+    /// Substeps that failed the error test or the implicit solve, retried smaller.
     pub rejected: u64,
 }
 

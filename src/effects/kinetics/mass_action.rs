@@ -79,6 +79,7 @@ impl MassAction {
         }
     }
 
+    /// The number of species.
     pub fn species(&self) -> usize {
         self.molar_mass.len()
     }
@@ -124,8 +125,11 @@ impl MassAction {
 /// One particle's reactor: the mechanism at its (ρ, e).
 #[derive(Clone, Copy, Debug)]
 pub struct MassActionReactor<'a> {
+    /// The compiled mechanism.
     pub mechanism: &'a MassAction,
+    /// The particle's density, fixed over the integration.
     pub rho: f64,
+    /// The particle's energy per unit mass (chemical energy included), fixed over the integration.
     pub e: f64,
 }
 

@@ -28,10 +28,13 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// A reaction mechanism: its species and the reactions among them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Mechanism {
+    /// The species, in the order of the composition; every particle starts as the first.
     pub species: Vec<Species>,
+    /// The reactions among the species, each with its rate law.
     pub reactions: Vec<Reaction>,
     /// The universal gas constant in the mechanism's units.
     #[serde(default = "unit")]
@@ -42,10 +45,13 @@ fn unit() -> f64 {
     1.0
 }
 
+/// A species of the mechanism.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Species {
+    /// Its name, also the name of its output column.
     pub name: String,
+    /// W, the molar mass (1 by default).
     #[serde(default = "unit")]
     pub molar_mass: f64,
     /// Specific heat at constant volume (per unit mass); needed by gas mixtures.
@@ -56,12 +62,15 @@ pub struct Species {
     pub energy: f64,
 }
 
+/// One reaction, reactants → products, with its rate law.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Reaction {
     /// Stoichiometric coefficients by species name.
     pub reactants: BTreeMap<String, f64>,
+    /// Stoichiometric coefficients of the products by species name.
     pub products: BTreeMap<String, f64>,
+    /// How fast the reaction goes.
     pub rate: RateLaw,
 }
 
@@ -72,17 +81,23 @@ pub enum RateLaw {
     /// dλ/dt = k (1 − λ)^ν exp(−E_a ρ/p): the one-step law of the detonation
     /// literature (Fickett & Davis, *Detonation*, 1979), E_a in units of p/ρ.
     Arrhenius {
+        /// k, the rate constant (per unit time).
         k: f64,
+        /// ν, the order in the unreacted fraction 1 − λ (1 by default).
         #[serde(default = "unit")]
         order: f64,
+        /// E_a, in units of p/ρ (0 by default).
         #[serde(default)]
         activation: f64,
     },
     /// dλ/dt = G p^b (1 − λ)^ν: the pressure-dependent rate of JWL++
     /// (Souers et al., Propellants Explos. Pyrotech. 25, 54, 2000).
     Pressure {
+        /// G, the rate coefficient.
         g: f64,
+        /// b, the exponent of the pressure.
         b: f64,
+        /// ν, the order in the unreacted fraction 1 − λ (1 by default).
         #[serde(default = "unit")]
         order: f64,
     },
@@ -96,31 +111,50 @@ pub enum RateLaw {
     /// progress is A T^b exp(−E_a/T) Π_k (ρ Y_k / W_k)^ν'_k over its
     /// reactants, E_a in units of T (the gas constant is in T).
     MassAction {
+        /// A, the pre-exponential factor.
         a: f64,
+        /// b, the exponent of the temperature (may be negative; 0 by default).
         #[serde(default)]
         b: f64,
+        /// E_a, in units of T (0 by default).
         #[serde(default)]
         activation: f64,
     },
 }
 
+/// The parameters of Lee–Tarver ignition and growth (`RateLaw::LeeTarver`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LeeTarver {
+    /// I, the ignition coefficient.
     pub i: f64,
+    /// b, the ignition term's exponent of 1 − λ.
     pub b: f64,
+    /// a, the compression ρ/ρ₀ − 1 the ignition term needs to exceed.
     pub a: f64,
+    /// x, the ignition term's exponent of the compression ρ/ρ₀ − 1 − a.
     pub x: f64,
+    /// G₁, the first growth term's coefficient.
     pub g1: f64,
+    /// c, the first growth term's exponent of 1 − λ.
     pub c: f64,
+    /// d, the first growth term's exponent of λ.
     pub d: f64,
+    /// y, the first growth term's exponent of p.
     pub y: f64,
+    /// G₂, the second growth term's coefficient.
     pub g2: f64,
+    /// e, the second growth term's exponent of 1 − λ.
     pub e: f64,
+    /// g, the second growth term's exponent of λ.
     pub g: f64,
+    /// z, the second growth term's exponent of p.
     pub z: f64,
+    /// λ_ig,max: the ignition term runs while λ is below it.
     pub ignition_max: f64,
+    /// λ_G1,max: the first growth term runs while λ is below it.
     pub growth1_max: f64,
+    /// λ_G2,min: the second growth term runs once λ is above it.
     pub growth2_min: f64,
     /// The unreacted explosive's initial density, the reference of the compression.
     pub rho0: f64,
@@ -216,7 +250,9 @@ const RESERVED: [&str; 13] = [
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum MechanismSource {
+    /// A mechanism file, relative to the scene's folder.
     File(PathBuf),
+    /// The mechanism itself: a table in the scene, or a file once read.
     Inline(Mechanism),
 }
 

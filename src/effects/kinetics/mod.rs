@@ -201,6 +201,7 @@ enum Law {
     MassAction(MassAction),
 }
 
+/// Finite-rate kinetics: the composition Y_k of each particle of the material it drives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Kinetics {
     law: Law,

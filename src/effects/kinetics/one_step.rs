@@ -11,10 +11,15 @@ use crate::materials::{MaterialState, Materials};
 /// One particle's reactor: its material, rate law and (ρ, e).
 #[derive(Clone, Copy, Debug)]
 pub struct OneStep<'a> {
+    /// The one-step rate law.
     pub law: RateLaw,
+    /// The scene's materials, whose EOS gives the pressure the law reads.
     pub materials: &'a Materials,
+    /// The id of the reacting material.
     pub material: usize,
+    /// The particle's density, fixed over the integration.
     pub rho: f64,
+    /// The particle's energy per unit mass (chemical energy included), fixed over the integration.
     pub e: f64,
 }
 
