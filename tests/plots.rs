@@ -217,8 +217,8 @@ fn ring_snapshot(dim: usize) -> Snapshot {
     for k in 0..2000 {
         let (r, angle) = (0.5 * (k % 40) as f64 / 40.0, (k / 40) as f64 * 0.1257);
         let position = [r * angle.cos(), r * angle.sin(), 0.01 * (k % 3) as f64];
-        for axis in 0..dim {
-            snapshot.x[axis].push(position[axis]);
+        for (axis, &coordinate) in position.iter().take(dim).enumerate() {
+            snapshot.x[axis].push(coordinate);
             snapshot.v[axis].push(0.0);
         }
         let rho = 1.0 + 3.0 * (-((r - 0.3) / 0.03).powi(2)).exp();
