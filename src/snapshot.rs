@@ -27,6 +27,22 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// No particles yet, at `time` in `dim` dimensions.
+    pub fn empty(time: f64, dim: usize) -> Self {
+        Self {
+            time,
+            dim,
+            x: vec![Vec::new(); dim],
+            v: vec![Vec::new(); dim],
+            m: Vec::new(),
+            rho: Vec::new(),
+            p: Vec::new(),
+            e: Vec::new(),
+            h: Vec::new(),
+            extra: Vec::new(),
+        }
+    }
+
     /// The number of particles.
     pub fn len(&self) -> usize {
         self.m.len()

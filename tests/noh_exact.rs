@@ -126,18 +126,7 @@ fn lattice(
     state: impl Fn(&[f64]) -> (f64, [f64; 2], f64),
 ) -> Snapshot {
     let n = (2.0 / dx).round() as usize;
-    let mut s = Snapshot {
-        time,
-        dim: 2,
-        x: vec![Vec::new(), Vec::new()],
-        v: vec![Vec::new(), Vec::new()],
-        m: Vec::new(),
-        rho: Vec::new(),
-        p: Vec::new(),
-        e: Vec::new(),
-        h: Vec::new(),
-        extra: Vec::new(),
-    };
+    let mut s = Snapshot::empty(time, 2);
     for i in 0..n {
         for j in 0..n {
             let x = [-1.0 + (i as f64 + 0.5) * dx, -1.0 + (j as f64 + 0.5) * dx];

@@ -202,18 +202,7 @@ fn many_times_are_shown_as_small_multiples() {
 
 /// A 2D blast-like snapshot: a dense ring at r = 0.3 on a polar lattice.
 fn ring_snapshot(dim: usize) -> Snapshot {
-    let mut snapshot = Snapshot {
-        time: 0.1,
-        dim,
-        x: vec![Vec::new(); dim],
-        v: vec![Vec::new(); dim],
-        m: Vec::new(),
-        rho: Vec::new(),
-        p: Vec::new(),
-        e: Vec::new(),
-        h: Vec::new(),
-        extra: Vec::new(),
-    };
+    let mut snapshot = Snapshot::empty(0.1, dim);
     for k in 0..2000 {
         let (r, angle) = (0.5 * (k % 40) as f64 / 40.0, (k / 40) as f64 * 0.1257);
         let position = [r * angle.cos(), r * angle.sin(), 0.01 * (k % 3) as f64];

@@ -40,18 +40,8 @@ const V0: f64 = -2.6;
 fn on_the_profile(time: f64, front: f64, dx: f64) -> Snapshot {
     let solution = standard();
     let n = (60.0 / dx) as usize;
-    let mut s = Snapshot {
-        time,
-        dim: 1,
-        x: vec![Vec::new()],
-        v: vec![Vec::new()],
-        m: Vec::new(),
-        rho: Vec::new(),
-        p: Vec::new(),
-        e: Vec::new(),
-        h: Vec::new(),
-        extra: vec![("product".into(), Vec::new())],
-    };
+    let mut s = Snapshot::empty(time, 1);
+    s.extra.push(("product".into(), Vec::new()));
     for i in 0..n {
         let x = (i as f64 + 0.5) * dx;
         let xi = front - x;

@@ -360,13 +360,7 @@ impl ProfileFigure<'_> {
             }
             _ => format!("t = {}", times.join(", ")),
         };
-        let PlotLabel {
-            scene,
-            kernel,
-            particles,
-            revision,
-        } = self.label;
-        format!("{scene} · {kernel} kernel · N = {particles} · {times} · rev {revision}")
+        run_title(self.label, &times)
     }
 
     /// Each reference level once, however many profiles repeat it.
@@ -661,6 +655,17 @@ impl LogLogFigure<'_> {
 }
 
 /// The area under a plot's title and the subtitle naming the run.
+/// The title of a figure of one run: scene, kernel, N, the `times` shown, revision.
+fn run_title(label: &PlotLabel, times: &str) -> String {
+    let PlotLabel {
+        scene,
+        kernel,
+        particles,
+        revision,
+    } = label;
+    format!("{scene} · {kernel} kernel · N = {particles} · {times} · rev {revision}")
+}
+
 fn titled_with_label<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -780,16 +785,7 @@ impl Figure for ReactionFigure<'_> {
         DB::ErrorType: 'static,
     {
         let profile = self.profile;
-        let PlotLabel {
-            scene,
-            kernel,
-            particles,
-            revision,
-        } = self.label;
-        let title = format!(
-            "{scene} · {kernel} kernel · N = {particles} · t = {} · rev {revision}",
-            number(profile.time)
-        );
+        let title = run_title(self.label, &format!("t = {}", number(profile.time)));
         let body = root.titled(&title, (FONT, fitting_font(root, &title, 20.0)?))?;
         let mut names: Vec<&str> = Vec::new();
         for level in profile.levels.iter().filter(|l| l.panel == 2) {

@@ -3,9 +3,9 @@
 //! a run against time with the states they should reach.
 
 use super::{
-    draw_key, draw_panel, finite, fitting_font, key_size, linear_range, number, snap_to_zero,
-    titled_with_label, Drawn, Figure, KeyEntry, Mark, Panel, EXACT, FONT, KEY_FONT, LEVEL_COLOURS,
-    PANELS, SERIES_COLOURS,
+    draw_key, draw_panel, finite, fitting_font, key_size, linear_range, number, run_title,
+    snap_to_zero, titled_with_label, Drawn, Figure, KeyEntry, Mark, Panel, EXACT, FONT, KEY_FONT,
+    LEVEL_COLOURS, PANELS, SERIES_COLOURS,
 };
 use crate::exact::reference::Level;
 use crate::report::PlotLabel;
@@ -69,16 +69,7 @@ impl Figure for FieldFigure<'_> {
     where
         DB::ErrorType: 'static,
     {
-        let PlotLabel {
-            scene,
-            kernel,
-            particles,
-            revision,
-        } = self.label;
-        let title = format!(
-            "{scene} · {kernel} kernel · N = {particles} · t = {} · rev {revision}",
-            number(self.snapshot.time)
-        );
+        let title = run_title(self.label, &format!("t = {}", number(self.snapshot.time)));
         let body = root.titled(&title, (FONT, fitting_font(root, &title, 20.0)?))?;
         let (width, _) = body.dim_in_pixel();
         let (picture, rest) = body.split_horizontally(width as i32 * 47 / 100);
