@@ -56,6 +56,33 @@ pub struct Scene {
     pub blast: Option<Blast>,
     /// The exact solution the particles are measured against.
     pub exact: Option<ExactSpec>,
+    /// The units the scene's numbers are in, for the plots' axes; none:
+    /// dimensionless (as the Sod, Sedov and Noh scenes are).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
+}
+
+/// A system of units a scene may state its numbers in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Units {
+    /// Metres, seconds, kilograms: ρ in kg/m³, v in m/s, p in Pa.
+    Si,
+}
+
+impl Units {
+    /// The unit of a quantity by its symbol (`x`, `y`, `r`, `t`, `rho`, `v`,
+    /// `p`); "" for one that has none (a mass fraction).
+    pub fn of(self, symbol: &str) -> &'static str {
+        match (self, symbol) {
+            (Units::Si, "x" | "y" | "z" | "r") => "m",
+            (Units::Si, "t") => "s",
+            (Units::Si, "rho") => "kg/m³",
+            (Units::Si, "v") => "m/s",
+            (Units::Si, "p") => "Pa",
+            _ => "",
+        }
+    }
 }
 
 /// Energy deposited at a point, kernel-weighted over the particles within

@@ -545,6 +545,8 @@ pub struct StudyOutcome {
     /// With several variants: each variant's profile at the end time, of
     /// its case at the largest count of the first variant (if it ran it).
     pub variant_profiles: Vec<(String, Profile)>,
+    /// The first variant's scene's units (the plots' axes).
+    pub units: Option<crate::scene::Units>,
     /// The largest case's particles at the end time (the pictures of a 2D
     /// or 3D blast).
     pub largest_final: Snapshot,
@@ -1136,6 +1138,7 @@ fn assemble(
         largest,
         profiles,
         variant_profiles,
+        units: reference_scene.units,
         largest_final,
         peaks,
     };

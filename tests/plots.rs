@@ -8,6 +8,7 @@ use blastsph::exact::reference::Level;
 use blastsph::metrics::fit_power_law;
 use blastsph::report::plots::{field_plot, loglog_plot, peak_plot, profile_plot};
 use blastsph::report::{PlotLabel, Series};
+use blastsph::scene::Units;
 use blastsph::snapshot::Snapshot;
 use blastsph::study::{PeakHistory, Profile};
 
@@ -132,6 +133,7 @@ fn label(scene: &str, particles: usize) -> PlotLabel {
         kernel: "cubic".into(),
         particles,
         revision: "1a2b3c4-test".into(),
+        units: None,
     }
 }
 
@@ -274,9 +276,21 @@ fn peaks_are_drawn_against_time_with_their_levels() {
         })
         .collect();
     let levels = detonation_profiles()[0].levels.clone();
-    peak_plot(dir.path(), "peaks", &peaks, &levels, &label("tnt", 1000)).unwrap();
+    let si = PlotLabel {
+        units: Some(Units::Si),
+        ..label("tnt", 1000)
+    };
+    peak_plot(dir.path(), "peaks", &peaks, &levels, &si).unwrap();
     let svg = check_outputs(dir.path(), "peaks", (1300, 460));
     assert!(svg.contains("N = 500") && svg.contains("N = 1000") && svg.contains("CJ state"));
+    // a scene in SI units has them on its axes
+    for axis in [
+        "largest density ρ [kg/m³]",
+        "largest pressure p [Pa]",
+        "t [s]",
+    ] {
+        assert!(svg.contains(axis), "{axis}");
+    }
     assert!(peak_plot(dir.path(), "none", &[], &levels, &label("tnt", 1)).is_err());
 }
 

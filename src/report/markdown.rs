@@ -17,6 +17,7 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
         kernel: outcome.largest.kernel.clone(),
         particles: outcome.largest.summary.particles,
         revision: revision.to_string(),
+        units: outcome.units,
     };
     if outcome.spec.axis() == Axis::Tolerance {
         return tolerance_plots(dir, outcome, &label);
@@ -79,8 +80,8 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
             dir,
             &format!("convergence_{name}"),
             &format!("L1({name}) against mean particle spacing"),
-            "mean particle spacing (V/N)^(1/d)",
-            &format!("L1({name})"),
+            &label.axis("mean particle spacing (V/N)^(1/d)", "x"),
+            &label.axis(&format!("L1({name})"), name),
             &convergence,
             &label,
         )?;
@@ -89,7 +90,7 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
             &format!("work_precision_{name}"),
             &format!("L1({name}) against solve time"),
             "solve seconds (set-up excluded)",
-            &format!("L1({name})"),
+            &label.axis(&format!("L1({name})"), name),
             &series(&|c| c.summary.solve_seconds, true),
             &label,
         )?;

@@ -6,6 +6,7 @@ pub mod performance;
 pub mod plots;
 
 use crate::metrics::PowerLawFit;
+use crate::scene::Units;
 
 /// One line of a log–log plot: measured points and, optionally, their fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,4 +24,17 @@ pub struct PlotLabel {
     pub kernel: String,
     pub particles: usize,
     pub revision: String,
+    /// The scene's units, shown on the axes; none: dimensionless.
+    pub units: Option<Units>,
+}
+
+impl PlotLabel {
+    /// An axis' `text` with the unit of the quantity `symbol` (`rho`, `x`,
+    /// …) in brackets, where the scene has units.
+    pub fn axis(&self, text: &str, symbol: &str) -> String {
+        match self.units.map(|units| units.of(symbol)) {
+            Some(unit) if !unit.is_empty() => format!("{text} [{unit}]"),
+            _ => text.to_string(),
+        }
+    }
 }

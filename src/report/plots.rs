@@ -63,6 +63,8 @@ const FONT: &str = "sans-serif";
 const PROFILE_SIZE: (u32, u32) = (1200, 450);
 const LOGLOG_SIZE: (u32, u32) = (800, 600);
 const PANELS: [&str; 3] = ["density ρ", "velocity v", "pressure p"];
+/// The quantity each of `PANELS` shows, for its unit.
+const PANEL_SYMBOLS: [&str; 3] = ["rho", "v", "p"];
 /// The most times one row of profile panels shows.
 const TIMES_PER_ROW: usize = 4;
 /// A row's height in a figure of several rows of panels.
@@ -446,8 +448,10 @@ impl ProfileFigure<'_> {
         let crowded = self.profiles.len() > 1;
         let exact = EXACT.stroke_width(if crowded { 1 } else { 2 });
         let content = Panel {
-            caption: PANELS[panel],
-            x_desc: self.profiles[0].coordinate,
+            caption: self.label.axis(PANELS[panel], PANEL_SYMBOLS[panel]),
+            x_desc: self
+                .label
+                .axis(self.profiles[0].coordinate, self.profiles[0].coordinate),
             dots: shown
                 .clone()
                 .map(|i| {
@@ -476,9 +480,9 @@ impl ProfileFigure<'_> {
 /// (the exact solution, a series' trend) and dashed horizontal levels. Lines
 /// go over the dots (where they agree the line stays visible) unless
 /// `dots_on_top`, for crowded panels where the particles are what is looked at.
-struct Panel<'a> {
-    caption: &'a str,
-    x_desc: &'a str,
+struct Panel {
+    caption: String,
+    x_desc: String,
     dots: Vec<(Vec<(f64, f64)>, RGBColor)>,
     lines: Vec<(Vec<(f64, f64)>, ShapeStyle)>,
     levels: Vec<(f64, RGBColor)>,
@@ -504,14 +508,14 @@ where
     );
     let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
     let mut chart = ChartBuilder::on(area)
-        .caption(panel.caption, (FONT, 18))
+        .caption(&panel.caption, (FONT, 18))
         .margin(10)
         .x_label_area_size(42)
         .y_label_area_size(62)
         .build_cartesian_2d(x_range.clone(), y_range)?;
     chart
         .configure_mesh()
-        .x_desc(panel.x_desc)
+        .x_desc(&panel.x_desc)
         .axis_desc_style((FONT, 16))
         .label_style((FONT, 14))
         .x_labels(6)
@@ -662,6 +666,7 @@ fn run_title(label: &PlotLabel, times: &str) -> String {
         kernel,
         particles,
         revision,
+        ..
     } = label;
     format!("{scene} · {kernel} kernel · N = {particles} · {times} · rev {revision}")
 }
@@ -679,6 +684,7 @@ where
         kernel,
         particles,
         revision,
+        ..
     } = label;
     let subtitle = format!("{scene} · {kernel} kernel · N ≤ {particles} · rev {revision}");
     Ok(root
@@ -824,8 +830,8 @@ impl Figure for ReactionFigure<'_> {
         };
         let contents = [
             Panel {
-                caption: PANELS[2],
-                x_desc: profile.coordinate,
+                caption: self.label.axis(PANELS[2], PANEL_SYMBOLS[2]),
+                x_desc: self.label.axis(profile.coordinate, profile.coordinate),
                 dots: vec![(finite(&profile.particles, 3).collect(), BLACK)],
                 lines: vec![(finite(&profile.exact, 3).collect(), EXACT.stroke_width(2))],
                 levels: profile
@@ -837,8 +843,8 @@ impl Figure for ReactionFigure<'_> {
                 dots_on_top: false,
             },
             Panel {
-                caption: "reacted fraction λ",
-                x_desc: profile.coordinate,
+                caption: "reacted fraction λ".into(),
+                x_desc: self.label.axis(profile.coordinate, profile.coordinate),
                 dots: vec![(pairs(&profile.reacted), BLACK)],
                 lines: vec![(pairs(&profile.reacted_exact), EXACT.stroke_width(2))],
                 levels: Vec::new(),

@@ -100,8 +100,8 @@ impl Figure for FieldFigure<'_> {
             .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
         chart
             .configure_mesh()
-            .x_desc("x")
-            .y_desc("y")
+            .x_desc(self.label.axis("x", "x"))
+            .y_desc(self.label.axis("y", "y"))
             .axis_desc_style((FONT, 16))
             .label_style((FONT, 14))
             .x_label_formatter(&|v| number(snap_to_zero(*v, 2.0 * half)))
@@ -132,7 +132,7 @@ impl Figure for FieldFigure<'_> {
             .configure_mesh()
             .disable_x_axis()
             .disable_mesh()
-            .y_desc("ρ")
+            .y_desc(self.label.axis("ρ", "rho"))
             .axis_desc_style((FONT, 16))
             .label_style((FONT, 14))
             .y_label_formatter(&|v| number(*v))
@@ -146,8 +146,10 @@ impl Figure for FieldFigure<'_> {
         }))?;
 
         let content = Panel {
-            caption: PANELS[0],
-            x_desc: self.profile.coordinate,
+            caption: self.label.axis(PANELS[0], "rho"),
+            x_desc: self
+                .label
+                .axis(self.profile.coordinate, self.profile.coordinate),
             dots: vec![(finite(&self.profile.particles, 1).collect(), BLACK)],
             lines: vec![(
                 finite(&self.profile.exact, 1).collect(),
@@ -227,9 +229,9 @@ impl Figure for PeakFigure<'_> {
         let (panels, strip) = body.split_horizontally(width as i32 - key_width - 10);
         let t_range = linear_range(self.peaks.iter().flat_map(|h| h.rows.iter().map(|r| r[0])));
         let captions = [
-            "largest density ρ",
-            "largest speed |v|",
-            "largest pressure p",
+            ("largest density ρ", "rho"),
+            ("largest speed |v|", "v"),
+            ("largest pressure p", "p"),
         ];
         for (panel, area) in panels.split_evenly((1, 3)).iter().enumerate() {
             let series = |h: &PeakHistory| -> Vec<(f64, f64)> {
@@ -240,8 +242,8 @@ impl Figure for PeakFigure<'_> {
                     .collect()
             };
             let content = Panel {
-                caption: captions[panel],
-                x_desc: "t",
+                caption: self.label.axis(captions[panel].0, captions[panel].1),
+                x_desc: self.label.axis("t", "t"),
                 dots: self
                     .peaks
                     .iter()
