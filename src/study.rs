@@ -547,9 +547,9 @@ pub struct StudyOutcome {
     pub variant_profiles: Vec<(String, Profile)>,
     /// The first variant's scene's units (the plots' axes).
     pub units: Option<crate::scene::Units>,
-    /// The largest case's particles at the end time (the pictures of a 2D
-    /// or 3D blast).
-    pub largest_final: Snapshot,
+    /// The largest case's particles at its last output time (the pictures
+    /// of a 2D or 3D blast); none if it stopped before its first.
+    pub largest_final: Option<Snapshot>,
     /// The first variant's cases' peaks at every output time, where the
     /// scene has several (`PEAK_HISTORY_TIMES`); else empty.
     pub peaks: Vec<PeakHistory>,
@@ -1087,8 +1087,11 @@ fn assemble(
                 .to_string(),
             summary,
         };
-        if point == finest && study.variants.len() > 1 && axis == Axis::Particles {
-            let last = snapshots.last().expect("the end time is always a snapshot");
+        // a case that stopped before its first output time has nothing to show
+        let last = snapshots.last();
+        if let Some(last) =
+            last.filter(|_| point == finest && study.variants.len() > 1 && axis == Axis::Particles)
+        {
             finest_by_variant.push((variant.clone(), this.variant.scene.clone(), last.clone()));
         }
         if largest.is_none() && point == finest {
@@ -1097,10 +1100,7 @@ fn assemble(
         cases.push(case);
     }
     let (largest, largest_snapshots) = largest.expect("the first variant ran its finest case");
-    let largest_final = largest_snapshots
-        .last()
-        .expect("the end time is always a snapshot")
-        .clone();
+    let largest_final = largest_snapshots.last().cloned();
     let reference_scene = &study.variants[0].scene;
     let profiles = match axis {
         // a reactor's state is uniform: there is no profile to show

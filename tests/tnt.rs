@@ -29,14 +29,14 @@ fn detonation_at_2000_particles_reaches_the_cj_peaks() {
     ] {
         assert!(figure(name).abs() <= 0.10, "{name} = {}", figure(name));
     }
-    // the burn ran, and its fields exist
+    // the burn ran, and its fields exist, then the material of the scene's several
     assert!(summary.effects["burn"] > 0);
     let names: Vec<&str> = outcome.snapshots[0]
         .extra
         .iter()
         .map(|e| e.0.as_str())
         .collect();
-    assert_eq!(names, vec!["light_time", "burn_fraction"]);
+    assert_eq!(names, vec!["light_time", "burn_fraction", "material"]);
 }
 
 /// The explosive more than 20 h ahead of the front stays at rest and

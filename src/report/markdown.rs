@@ -3,6 +3,7 @@
 use super::performance::Performance;
 use super::plots::{self, PlotError};
 use super::{PlotLabel, Series};
+use crate::snapshot::Snapshot;
 use crate::solver::PhaseTimings;
 use crate::study::{significant, Axis, CaseResult, GateVerdict, Quantity, StudyOutcome};
 use std::fmt::Write;
@@ -33,8 +34,8 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
     if let Some(last) = reaction_profile(outcome) {
         plots::reaction_plot(dir, "reaction_zone", last, &label)?;
     }
-    if let Some(profile) = field_profile(outcome) {
-        plots::field_plot(dir, "field", &outcome.largest_final, profile, &label)?;
+    if let Some((last, profile)) = field_profile(outcome) {
+        plots::field_plot(dir, "field", last, profile, &label)?;
     }
     if !outcome.peaks.is_empty() {
         let levels = outcome.profiles.last().map_or(&[][..], |p| &p.levels[..]);
@@ -101,10 +102,9 @@ pub fn study_plots(dir: &Path, outcome: &StudyOutcome, revision: &str) -> Result
 /// The last profile of the largest case, where it carries the reacted fraction.
 /// The end time's radial profile of a 2D or 3D study, shown beside the
 /// picture of its particles.
-fn field_profile(outcome: &StudyOutcome) -> Option<&crate::study::Profile> {
-    (outcome.largest_final.dim >= 2)
-        .then(|| outcome.profiles.last())
-        .flatten()
+fn field_profile(outcome: &StudyOutcome) -> Option<(&Snapshot, &crate::study::Profile)> {
+    let last = outcome.largest_final.as_ref().filter(|s| s.dim >= 2)?;
+    Some((last, outcome.profiles.last()?))
 }
 
 fn reaction_profile(outcome: &StudyOutcome) -> Option<&crate::study::Profile> {
@@ -378,8 +378,8 @@ fn study_section(page: &mut String, outcome: &StudyOutcome) {
         "Profiles of the largest case ({} particles, kernel {}) against the exact solution.\n",
         outcome.largest.summary.particles, outcome.largest.kernel
     );
-    if field_profile(outcome).is_some() {
-        let slice = match outcome.largest_final.dim {
+    if let Some((last, _)) = field_profile(outcome) {
+        let slice = match last.dim {
             3 => " (a slice through the middle, half a smoothing length thick)",
             _ => "",
         };
