@@ -675,7 +675,7 @@ impl CaseProgress {
                 };
                 let error = summary
                     .l1
-                    .map(|l1| format!(", L1(rho) {}", study::significant(l1.rho, 4)))
+                    .map(|l1| format!(", L1(rho) {:.4e}", l1.rho))
                     .unwrap_or_default();
                 let stopped = if summary.stopped.is_some() {
                     ", stopped"
