@@ -2,7 +2,7 @@
 //! scene is a clear error naming the file, the key and the reason.
 
 use crate::domain::Boundary;
-use crate::effects::{Context, EffectsSpec};
+use crate::effects::{Context, EffectsSpec, FileError};
 use crate::kernel::KernelKind;
 use crate::materials::{Explosive, MaterialSpec, MaterialState, Materials};
 use crate::solver::{StepMode, TimeStepControl};
@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 mod exact;
 mod shape;
 mod velocity;
-pub use exact::{ExactSpec, ReactorReference};
+pub use exact::ExactTable;
 pub use shape::Shape;
 pub use velocity::{GreshoVortex, VelocityField};
 
@@ -54,8 +54,9 @@ pub struct Scene {
     pub regions: Vec<Region>,
     /// A point blast deposited on top of the regions' state.
     pub blast: Option<Blast>,
-    /// The exact solution the particles are measured against.
-    pub exact: Option<ExactSpec>,
+    /// The exact solution the particles are measured against (read and
+    /// checked by `exact`).
+    pub exact: Option<ExactTable>,
     /// The units the scene's numbers are in, for the plots' axes; none:
     /// dimensionless (as the Sod, Sedov and Noh scenes are).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -325,9 +326,20 @@ impl Scene {
     /// Loads the files the effects name (relative to `file`) and validates.
     fn finish(mut scene: Scene, file: &Path) -> Result<Self, SceneError> {
         let folder = file.parent().unwrap_or(Path::new(""));
+        let read = |relative: &Path| {
+            let path = folder.join(relative);
+            match std::fs::read_to_string(&path) {
+                Ok(text) => Ok((path, text)),
+                Err(e) => Err(FileError {
+                    file: path,
+                    key: String::new(),
+                    reason: e.to_string(),
+                }),
+            }
+        };
         scene
             .effects
-            .load_files(folder)
+            .load_files(&read)
             .map_err(|e| match e.key.as_str() {
                 "" => SceneError::Malformed {
                     file: e.file,
@@ -507,14 +519,11 @@ impl Scene {
         if let Some(blast) = &self.blast {
             blast.validate(self)?;
         }
-        if let Some(exact) = &self.exact {
-            exact.validate(self, &materials)?;
-        }
         Ok(())
     }
 
     /// The mean particle spacing (V/N)^(1/D) of the domain.
-    fn spacing(&self) -> f64 {
+    pub fn spacing(&self) -> f64 {
         let d = &self.domain;
         let volume: f64 = (0..self.dim).map(|k| d.upper[k] - d.lower[k]).product();
         (volume / self.particles.count as f64).powf(1.0 / self.dim as f64)
@@ -707,7 +716,7 @@ impl DomainSpec {
     }
 
     /// Whether a point lies inside the domain (its faces included).
-    fn contains(&self, point: &[f64]) -> bool {
+    pub fn contains(&self, point: &[f64]) -> bool {
         point
             .iter()
             .enumerate()
@@ -949,7 +958,7 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// A coordinate list must have one finite entry per axis.
-fn check_axes(values: &[f64], dim: usize, key: &str) -> Result<(), (String, String)> {
+pub fn check_axes(values: &[f64], dim: usize, key: &str) -> Result<(), (String, String)> {
     if values.len() != dim {
         return Err((
             key.into(),

@@ -2,6 +2,7 @@
 //! output times, measure the result against the scene's exact solution.
 
 pub mod case_store;
+pub mod glass_cache;
 mod refined;
 
 use crate::domain::Domain;
@@ -11,10 +12,11 @@ use crate::init::{self, InitError};
 use crate::kernel::Kernel;
 use crate::memory;
 use crate::metrics::{self, L1Errors};
-use crate::scene::{ExactSpec, Scene};
+use crate::scene::{Scene, SceneError};
 use crate::snapshot::Snapshot;
 use crate::solver::{Breakdown, PhaseTimings, Solver, SolverConfig};
 use crate::space::Vector;
+use glass_cache::GlassCache;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -107,14 +109,16 @@ pub struct Summary {
     /// Stepping from t = 0 to the end time, snapshots included.
     #[serde(default)]
     pub solve_seconds: f64,
-    /// |E(t_end) − E(0)| / E(0), kinetic plus internal.
+    /// |E(t_end) − E(0) − E_source| / E(0), kinetic plus internal, net of
+    /// what external sources added (E_source, zero without them).
     pub energy_error: f64,
-    /// (E(t) − E(0)) / E(0) after steps 1, 2, 4, 8, … and at every output
-    /// time: when the energy error was made.
+    /// (E(t) − E(0) − E_source) / E(0) after steps 1, 2, 4, 8, … and at
+    /// every output time: when the energy error was made.
     #[serde(default)]
     pub energy_history: Vec<EnergySample>,
-    /// |P(t_end) − P(0) − J_wall| / Σ m|v| at the end (per component,
-    /// largest): momentum not accounted for by the walls' impulse.
+    /// |P(t_end) − P(0) − J_wall − J_source| / Σ m|v| at the end (per
+    /// component, largest): momentum not accounted for by the walls' and
+    /// the external sources' impulses.
     pub momentum_error: f64,
     /// P(t_end) − P(0), per component.
     #[serde(default)]
@@ -164,12 +168,17 @@ pub struct EnergySample {
 
 impl<const D: usize> Invariants<D> {
     fn energy_sample(&self, solver: &Solver<D>) -> EnergySample {
-        let p = solver.particles();
         EnergySample {
             step: solver.steps(),
             time: solver.time(),
-            error: (p.total_energy(p.len()) - self.energy) / self.energy.abs(),
+            error: self.energy_change(solver) / self.energy.abs(),
         }
+    }
+
+    /// E(t) − E(0) net of what the external sources added.
+    fn energy_change(&self, solver: &Solver<D>) -> f64 {
+        let p = solver.particles();
+        p.total_energy(p.len()) - self.energy - solver.ledger().source_energy
     }
 }
 
@@ -309,19 +318,44 @@ fn non_finite_measure(summary: &Summary) -> Option<(String, f64)> {
         .map(|(name, value)| (name.to_string(), value))
 }
 
-/// The reference the scene names, if any: a refined run of the scene
-/// (made here, by the harness that runs scenes), else the exact solution.
+/// The reference the scene names, if any; a reference that is itself a
+/// run of a scene (a refined run) has it made here, by the harness that
+/// runs scenes, and kept.
 pub fn reference_for(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError> {
-    match &scene.exact {
-        Some(ExactSpec::Refined {
-            particles,
-            analysis_lower,
-            analysis_upper,
-        }) => refined::RefinedRun::new(scene, *particles, *analysis_lower, *analysis_upper)
-            .map(|run| Some(Box::new(run) as Box<dyn Reference>))
-            .map_err(ExactError::Refined),
-        _ => exact::for_scene(scene),
-    }
+    exact::for_scene(scene, &refined::KeptRuns)
+}
+
+/// A scene file loaded as the harness runs it: what `Scene::load` checks,
+/// then its `[exact]` table against the scene.
+pub fn load_scene(path: &std::path::Path) -> Result<Scene, SceneError> {
+    let scene = Scene::load(path)?;
+    check_exact(&scene, path)?;
+    Ok(scene)
+}
+
+/// Scene text parsed as the harness runs it (see [`load_scene`]); `file`
+/// names it in errors.
+pub fn parse_scene(text: &str, file: &std::path::Path) -> Result<Scene, SceneError> {
+    let scene = Scene::parse(text, file)?;
+    check_exact(&scene, file)?;
+    Ok(scene)
+}
+
+/// The checks a scene passes beyond its own (`Scene::revalidate`, which
+/// this runs first, after a change such as its particle count): its
+/// `[exact]` table read by its kind and checked against the scene.
+pub fn check_scene(scene: &Scene, file: &std::path::Path) -> Result<(), SceneError> {
+    scene.revalidate(file)?;
+    check_exact(scene, file)
+}
+
+/// The scene's `[exact]` table read by its kind and checked against the scene.
+fn check_exact(scene: &Scene, file: &std::path::Path) -> Result<(), SceneError> {
+    exact::check(scene).map_err(|(key, reason)| SceneError::Invalid {
+        file: file.to_path_buf(),
+        key,
+        reason,
+    })
 }
 
 /// The conserved totals at the start of a run.
@@ -360,6 +394,7 @@ impl Summary {
         let ledger = solver.ledger();
         let momentum_scale: f64 = (0..n).map(|i| p.m[i] * p.v[i].norm()).sum();
         let momentum_change = p.total_momentum(n) - start.momentum;
+        let unexplained_momentum = momentum_change - ledger.wall_impulse - ledger.source_impulse;
         let angular_momentum_error = (D > 1).then(|| {
             let end = p.total_angular_momentum(n, centre);
             let unexplained: f64 = (0..3)
@@ -397,9 +432,9 @@ impl Summary {
             wall_seconds: 0.0,
             setup_seconds: 0.0,
             solve_seconds: 0.0,
-            energy_error: (p.total_energy(n) - start.energy).abs() / start.energy.abs(),
+            energy_error: start.energy_change(solver).abs() / start.energy.abs(),
             energy_history: Vec::new(),
-            momentum_error: (momentum_change - ledger.wall_impulse)
+            momentum_error: unexplained_momentum
                 .0
                 .iter()
                 .fold(0.0, |acc: f64, c| acc.max(c.abs()))
@@ -453,7 +488,8 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
         mut particles,
         owner,
         glass,
-    } = init::initial_particles::<D>(scene, &config.materials).map_err(init_error)?;
+    } = init::initial_particles::<D>(scene, &config.materials, &GlassCache::default_place())
+        .map_err(init_error)?;
     let warnings = glass
         .into_iter()
         .filter(|(_, report)| !report.converged)

@@ -706,8 +706,8 @@ impl Study {
                     format!("cannot read the scene file {}: {e}", scene_file.display()),
                 )
             })?;
-            let scene =
-                Scene::parse(&scene_text, &scene_file).map_err(|e| fail(key, e.to_string()))?;
+            let scene = simulation::parse_scene(&scene_text, &scene_file)
+                .map_err(|e| fail(key, e.to_string()))?;
             Ok((scene, scene_file))
         };
         let (base, scene_file) = read_scene("scene", &spec.scene)?;
@@ -857,9 +857,7 @@ fn check_scene_at_counts(scene: &Scene, file: &Path, counts: &[usize]) -> Result
     for &count in counts {
         let mut scene = scene.clone();
         scene.set_particle_count(count);
-        scene
-            .revalidate(file)
-            .map_err(|e| format!("N={count}: {e}"))?;
+        simulation::check_scene(&scene, file).map_err(|e| format!("N={count}: {e}"))?;
     }
     Ok(())
 }
@@ -1080,11 +1078,7 @@ fn assemble(
                 Point::Tolerance(tolerance) => Some(tolerance),
                 Point::Particles(_) => None,
             },
-            exact: scene
-                .exact
-                .as_ref()
-                .map_or("", |e| e.describe())
-                .to_string(),
+            exact: crate::exact::describe(scene).to_string(),
             summary,
         };
         // a case that stopped before its first output time has nothing to show

@@ -279,10 +279,7 @@ fn the_solved_phases_satisfy_volume_energy_pressure_and_temperature() {
             check_equations(&mixture, rho, e, lambda, &phases);
             iterations.push(phases.iterations);
             // the EOS call is the solve
-            let out = mixture.evaluate(&MaterialState {
-                reacted: lambda,
-                ..MaterialState::new(rho, e)
-            });
+            let out = mixture.evaluate(&MaterialState::with(rho, e, &[lambda]));
             assert_eq!((out.p, out.c), (phases.p, phases.c));
         }
     }
@@ -305,18 +302,8 @@ fn the_pure_phases_need_no_iteration_and_the_mixture_tends_to_them() {
     let mixture = mixture();
     let q = mixture.q;
     for (rho, e) in reaction_zone_states().into_iter().step_by(3) {
-        let at = |reacted| {
-            mixture.evaluate(&MaterialState {
-                reacted,
-                ..MaterialState::new(rho, e)
-            })
-        };
-        let temperature = |reacted| {
-            mixture.temperature(&MaterialState {
-                reacted,
-                ..MaterialState::new(rho, e)
-            })
-        };
+        let at = |reacted| mixture.evaluate(&MaterialState::with(rho, e, &[reacted]));
+        let temperature = |reacted| mixture.temperature(&MaterialState::with(rho, e, &[reacted]));
         // λ = 0: the unreacted JWL at e − q; λ = 1: the products' JWL at e
         let unreacted = UNREACTED.evaluate(&MaterialState::new(rho, e - q));
         let products = PRODUCTS.evaluate(&MaterialState::new(rho, e));
@@ -361,9 +348,20 @@ fn the_scene_syntax_parses_and_bad_phases_name_the_key() {
             q: 3.9474e6,
         })
     );
-    let resolved = materials.equilibrium(id).unwrap();
+    // the phases resolved by name: the particles' EOS is their mixture's
+    let phase = |name: &str| match materials.eos(materials.id(name).unwrap()) {
+        Eos::Jwl(jwl) => *jwl,
+        other => panic!("{name} is {other:?}"),
+    };
+    let resolved = Mixture {
+        unreacted: phase("lx17_unreacted"),
+        products: phase("lx17_products"),
+        q: 3.9474e6,
+    };
     assert_eq!(resolved.unreacted.b, -5.031e9);
     assert_eq!(resolved.products.cv, Some(525.5));
+    let state = MaterialState::with(1.2 * RHO0, E0, &[0.5]);
+    assert_eq!(materials.evaluate(id, &state), resolved.evaluate(&state));
     // unreacted, at rest: the energy of zero pressure, and 298 K (rounded)
     let e = materials.energy_for_pressure(id, RHO0, 0.0).unwrap();
     let t = materials
@@ -423,7 +421,7 @@ impl Effect for HalfReacted {
     type PairSum = ();
 
     fn material_state(&self, _i: usize, _material: u32, state: &mut MaterialState) {
-        state.reacted = 0.5;
+        state.extra[0] = 0.5;
     }
 }
 
@@ -435,14 +433,12 @@ fn no_equilibrium_stops_the_run_naming_the_particle_and_the_material() {
     let (rho, e) = (RHO0, 0.0);
     assert_eq!(mixture.solve(rho, e, 0.5), None);
     assert!(mixture
-        .evaluate(&MaterialState {
-            reacted: 0.5,
-            ..MaterialState::new(rho, e)
-        })
+        .evaluate(&MaterialState::with(rho, e, &[0.5]))
         .p
         .is_nan());
     let materials = lx17_materials();
-    assert_eq!(materials.equilibrium(0), Some(mixture));
+    let half = MaterialState::with(1.1 * RHO0, E0, &[0.5]);
+    assert_eq!(materials.evaluate(0, &half), mixture.evaluate(&half));
     // a line of explosive at rest, half reacted; particle 7 has lost its energy
     let n = 100;
     let dx = 1e-4;

@@ -129,9 +129,12 @@ fn lay_out_and_step(scene: &Scene, file: &Path) {
     let materials = scene.materials();
     // a valid scene lays out particles, or says why it cannot (an empty region)
     let count = match scene.dim {
-        1 => init::initial_particles::<1>(&scene, &materials).map(|i| i.particles.len()),
-        2 => init::initial_particles::<2>(&scene, &materials).map(|i| i.particles.len()),
-        _ => init::initial_particles::<3>(&scene, &materials).map(|i| i.particles.len()),
+        1 => init::initial_particles::<1>(&scene, &materials, &init::glass::Relaxed)
+            .map(|i| i.particles.len()),
+        2 => init::initial_particles::<2>(&scene, &materials, &init::glass::Relaxed)
+            .map(|i| i.particles.len()),
+        _ => init::initial_particles::<3>(&scene, &materials, &init::glass::Relaxed)
+            .map(|i| i.particles.len()),
     };
     if let Ok(count) = count {
         assert!(count > 0, "a valid scene lays out particles");

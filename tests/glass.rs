@@ -4,6 +4,7 @@ use blastsph::domain::{Boundary, Domain};
 use blastsph::init::glass::{self, glass_in_box, GlassReport};
 use blastsph::kernel::{Kernel, KernelKind, SUPPORT};
 use blastsph::neighbors::CellGrid;
+use blastsph::simulation::glass_cache::GlassCache;
 use blastsph::space::Vector;
 
 const COUNT: usize = 4000;
@@ -18,7 +19,14 @@ fn unit_box() -> Domain<2> {
 
 /// The cached glass in the unit box centred on the origin.
 fn glass(seed: u64) -> Vec<Vector<2>> {
-    glass_in_box::<2>(&[-0.5, -0.5], &[0.5, 0.5], COUNT, seed).0
+    glass_in_box::<2>(
+        &GlassCache::default_place(),
+        &[-0.5, -0.5],
+        &[0.5, 0.5],
+        COUNT,
+        seed,
+    )
+    .0
 }
 
 /// A relaxation in [0, 1)², bypassing the cache.
@@ -104,9 +112,13 @@ fn glass_is_deterministic_for_a_seed() {
 #[test]
 fn the_cache_returns_the_relaxation_and_its_report() {
     let (fresh, report) = relaxed(7);
-    // twice: the first call may relax and write the cache, the second reads it
-    for _ in 0..2 {
-        let (points, cached) = glass_in_box::<2>(&[-0.5, -0.5], &[0.5, 0.5], COUNT, 7);
+    let folder = tempfile::tempdir().unwrap();
+    let cache = GlassCache::new(folder.path().to_path_buf());
+    // twice: the first call relaxes and writes the cache, the second reads it
+    for written in [false, true] {
+        let file = cache.path(COUNT, 7, &[1.0, 1.0]);
+        assert_eq!(file.exists(), written, "{}", file.display());
+        let (points, cached) = glass_in_box::<2>(&cache, &[-0.5, -0.5], &[0.5, 0.5], COUNT, 7);
         let shifted: Vec<Vector<2>> = fresh.iter().map(|p| *p + Vector([-0.5, -0.5])).collect();
         assert!(points == shifted, "the cached glass is not the relaxation");
         assert_eq!(cached, report);
@@ -115,8 +127,9 @@ fn the_cache_returns_the_relaxation_and_its_report() {
 
 #[test]
 fn the_cache_is_keyed_by_the_code_and_every_parameter() {
-    let path = |dim, count, seed, lengths: &[f64]| {
-        let path = glass::cache_path(dim, count, seed, lengths);
+    let cache = GlassCache::default_place();
+    let path = |_dim, count, seed, lengths: &[f64]| {
+        let path = cache.path(count, seed, lengths);
         path.file_name().unwrap().to_string_lossy().into_owned()
     };
     let base = path(2, COUNT, 1, &[1.0, 1.0]);

@@ -77,7 +77,7 @@ fn reactor_scene(k: f64, activation: f64, tolerance: f64) -> Scene {
             one_step_mechanism(k, activation)
         ),
     );
-    Scene::parse(&text, Path::new("reactor.toml")).unwrap()
+    blastsph::simulation::parse_scene(&text, Path::new("reactor.toml")).unwrap()
 }
 
 fn column(scene: &Scene, name: &str) -> (Vec<f64>, simulation::Summary) {
@@ -207,7 +207,7 @@ fn mixture_scene(mechanism: &str, e: f64, tolerance: f64) -> Scene {
         &format!("mechanism = \"mechanisms/{mechanism}\"\ntolerance = {tolerance}"),
     )
     .replace("e = 2.5", &format!("e = {e}"));
-    Scene::parse(&text, &manifest().join("studies/reactor.toml")).unwrap()
+    blastsph::simulation::parse_scene(&text, &manifest().join("studies/reactor.toml")).unwrap()
 }
 
 #[test]
@@ -216,7 +216,8 @@ fn every_shipped_mechanism_is_valid() {
     let mut count = 0;
     for entry in std::fs::read_dir(&folder).unwrap() {
         let path = entry.unwrap().path();
-        Mechanism::load(&path).unwrap_or_else(|e| panic!("{e:?}"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        Mechanism::parse(&text, &path).unwrap_or_else(|e| panic!("{e:?}"));
         count += 1;
     }
     assert!(count >= 4, "{count} mechanisms");
@@ -225,7 +226,9 @@ fn every_shipped_mechanism_is_valid() {
 /// The composition after `duration` of one constant-volume reactor of a
 /// mechanism file at (ρ, e), from pure fuel, and its substeps.
 fn mixture_reactor(file: &str, e: f64, duration: f64, tolerance: f64) -> (Vec<f64>, u64) {
-    let mechanism = Mechanism::load(&manifest().join("studies/mechanisms").join(file)).unwrap();
+    let path = manifest().join("studies/mechanisms").join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mechanism = Mechanism::parse(&text, &path).unwrap();
     let mechanism = MassAction::new(&mechanism);
     let reactor = MassActionReactor {
         mechanism: &mechanism,
@@ -386,7 +389,8 @@ fn bad_mechanisms_are_refused_naming_file_and_key() {
     let refusal = |mechanism: &str, eos: &str| {
         std::fs::write(folder.join("mechanisms/bad.toml"), mechanism).unwrap();
         let text = box_scene(eos, "mechanism = \"mechanisms/bad.toml\"");
-        let error = Scene::parse(&text, &folder.join("scene.toml")).unwrap_err();
+        let error =
+            blastsph::simulation::parse_scene(&text, &folder.join("scene.toml")).unwrap_err();
         error
             .to_string()
             .replace(&folder.display().to_string(), "DIR")
@@ -426,7 +430,7 @@ fn bad_mechanisms_are_refused_naming_file_and_key() {
         );
     }
     let missing = box_scene(gas_mixture, "mechanism = \"mechanisms/none.toml\"");
-    let message = Scene::parse(&missing, &folder.join("scene.toml"))
+    let message = blastsph::simulation::parse_scene(&missing, &folder.join("scene.toml"))
         .unwrap_err()
         .to_string()
         .replace(&folder.display().to_string(), "DIR");
@@ -454,8 +458,8 @@ fn bad_mechanisms_are_refused_naming_file_and_key() {
 /// two-step case's) adds to the errors it measures.
 #[test]
 fn the_reactor_references_agree() {
+    use blastsph::exact::reactor::ReactorReference;
     use blastsph::exact::reactor::ReactorSolution;
-    use blastsph::scene::ReactorReference;
     for file in ["reactor.toml", "reactor_stiff.toml"] {
         let scene = Scene::load(&manifest().join("studies").join(file)).unwrap();
         let closed = ReactorSolution::new(&scene, ReactorReference::ClosedForm).unwrap();
@@ -490,7 +494,11 @@ fn the_reactor_references_agree() {
 fn reactor_scenes_are_checked() {
     let text = std::fs::read_to_string(manifest().join("studies/reactor_two_step.toml")).unwrap();
     let file = manifest().join("studies/reactor_x.toml");
-    let refusal = |text: &str| Scene::parse(text, &file).unwrap_err().to_string();
+    let refusal = |text: &str| {
+        blastsph::simulation::parse_scene(text, &file)
+            .unwrap_err()
+            .to_string()
+    };
     let closed = text.replace("reference = \"integrator\"", "reference = \"closed_form\"");
     assert!(
         refusal(&closed).contains(
@@ -511,5 +519,5 @@ fn reactor_scenes_are_checked() {
         "{}",
         refusal(&walled)
     );
-    Scene::parse(&text, &file).unwrap();
+    blastsph::simulation::parse_scene(&text, &file).unwrap();
 }

@@ -127,13 +127,7 @@ fn unreacted_explosive_is_stiff_but_cannot_pull_and_mixes_by_the_reacted_fractio
     let jwl = Jwl::TNT;
     let products = |rho: f64, e: f64| jwl.pressure(rho, e);
     let at = |rho: f64, e: f64, reacted: f64| {
-        materials.evaluate(
-            0,
-            &MaterialState {
-                reacted,
-                ..MaterialState::new(rho, e)
-            },
-        )
+        materials.evaluate(0, &MaterialState::with(rho, e, &[reacted]))
     };
     let initial = products(1630.0, 4.29e6);
     // unreacted at its initial state: no pressure; compressed: the excess

@@ -114,7 +114,7 @@ upper = [{upper}]
         upper = axes("1.0"),
         boundary = axes("\"open\""),
     );
-    Scene::parse(&text, Path::new("hard.toml")).map_err(|e| e.to_string())
+    blastsph::simulation::parse_scene(&text, Path::new("hard.toml")).map_err(|e| e.to_string())
 }
 
 /// Particles on a lattice of spacing `dx` over [-1, 1]² carrying `state`
@@ -155,7 +155,9 @@ fn a_noh_scene_measures_the_exact_state_as_exact() {
         "kind = \"noh\"\ncenter = [0.0, 0.0]\nanalysis_radius = 1.5\ncore_radius = 0.5",
     )
     .unwrap();
-    let reference = exact::for_scene(&scene).unwrap().unwrap();
+    let reference = blastsph::simulation::reference_for(&scene)
+        .unwrap()
+        .unwrap();
     let solution = noh(gamma, 2);
     let t = 0.6;
     let snapshot = lattice(t, 0.005, gamma, |x| {
@@ -219,7 +221,9 @@ fn a_vortex_scene_measures_the_azimuthal_velocity() {
         "kind = \"vortex\"\ncenter = [0.0, 0.0]\nanalysis_radius = 0.5",
     )
     .unwrap();
-    let reference = exact::for_scene(&scene).unwrap().unwrap();
+    let reference = blastsph::simulation::reference_for(&scene)
+        .unwrap()
+        .unwrap();
     let vortex = blastsph::scene::GreshoVortex { p_center: 5.0 };
     let snapshot = lattice(1.0, 0.01, gamma, |x| {
         let r = x[0].hypot(x[1]);

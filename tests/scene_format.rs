@@ -65,7 +65,7 @@ fn error(text: &str) -> String {
 }
 
 fn initial(scene: &Scene) -> Initial<2> {
-    init::initial_particles::<2>(scene, &scene.materials()).unwrap()
+    init::initial_particles::<2>(scene, &scene.materials(), &init::glass::Relaxed).unwrap()
 }
 
 fn domain(scene: &Scene) -> Domain<2> {

@@ -3,7 +3,6 @@
 
 mod common;
 
-use blastsph::scene::Scene;
 use blastsph::simulation;
 use std::path::Path;
 
@@ -88,7 +87,7 @@ fn a_burn_needs_jwl_products() {
     let jwl = "eos = { kind = \"jwl\", a = 3.7e11, b = 3.2e9, r1 = 4.15, r2 = 0.95, omega = 0.3, rho0 = 1630.0 }";
     assert!(text.contains(jwl));
     let bad = text.replace(jwl, "eos = { kind = \"ideal_gas\", gamma = 1.4 }");
-    let message = Scene::parse(&bad, Path::new("tnt.toml"))
+    let message = blastsph::simulation::parse_scene(&bad, Path::new("tnt.toml"))
         .unwrap_err()
         .to_string();
     assert_eq!(
@@ -103,11 +102,13 @@ fn a_burn_needs_jwl_products() {
 #[test]
 fn a_kinetics_detonation_needs_its_origin_and_its_explosive_at_rest() {
     let text = common::scene_text("tnt_kinetics.toml");
-    let scene = Scene::parse(&text, &common::studies().join("tnt_kinetics.toml")).unwrap();
+    let scene =
+        blastsph::simulation::parse_scene(&text, &common::studies().join("tnt_kinetics.toml"))
+            .unwrap();
     assert_eq!(scene.regions.len(), 3);
     let origin = "origin = [0.0]\n";
     assert!(text.contains(origin));
-    let message = Scene::parse(
+    let message = blastsph::simulation::parse_scene(
         &text.replace(origin, ""),
         &common::studies().join("tnt_kinetics.toml"),
     )
@@ -120,9 +121,10 @@ fn a_kinetics_detonation_needs_its_origin_and_its_explosive_at_rest() {
         "{message}"
     );
     let hot = text.replacen("e = 4.29e6", "e = 4.3e6", 1);
-    let message = Scene::parse(&hot, &common::studies().join("tnt_kinetics.toml"))
-        .unwrap_err()
-        .to_string();
+    let message =
+        blastsph::simulation::parse_scene(&hot, &common::studies().join("tnt_kinetics.toml"))
+            .unwrap_err()
+            .to_string();
     assert!(
         message.contains("key `regions[0].e`: the detonation's explosive must be at rest"),
         "{message}"

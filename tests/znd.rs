@@ -6,14 +6,13 @@
 mod common;
 
 use blastsph::exact::znd::{ZndProblem, ZndSolution};
-use blastsph::exact::{self, Reference};
+use blastsph::exact::Reference;
 use blastsph::metrics;
-use blastsph::scene::Scene;
 use blastsph::snapshot::Snapshot;
 use std::path::Path;
 
 fn reference() -> Box<dyn Reference> {
-    exact::for_scene(&common::scene("znd.toml", 576))
+    blastsph::simulation::reference_for(&common::scene("znd.toml", 576))
         .unwrap()
         .expect("the ZND scene names its exact solution")
 }
@@ -150,7 +149,7 @@ fn error_for(from: &str, to: &str) -> String {
     let text = common::scene_text("znd.toml");
     assert!(text.contains(from), "the ZND scene has `{from}`");
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/bad.toml");
-    match Scene::parse(&text.replacen(from, to, 1), &file) {
+    match blastsph::simulation::parse_scene(&text.replacen(from, to, 1), &file) {
         Ok(_) => panic!("`{to}` was accepted"),
         Err(error) => error.to_string(),
     }

@@ -387,7 +387,7 @@ fn run(cli: Cli) -> Result<()> {
             let mut scene = load_scene(&path, particles)?;
             if let Some(mode) = step_mode {
                 scene.time_step.mode = mode;
-                scene.revalidate(&path).context("--step-mode")?;
+                simulation::check_scene(&scene, &path).context("--step-mode")?;
             }
             let rate = simulation::with_threads(threads.threads, || {
                 simulation::step_rate(&scene, steps)
@@ -775,13 +775,13 @@ fn git_revision() -> String {
 }
 
 fn load_scene(path: &Path, particles: Option<usize>) -> Result<Scene> {
-    let mut scene = Scene::load(path)?;
+    let mut scene = simulation::load_scene(path)?;
     if let Some(n) = particles {
         if n == 0 {
             bail!("--particles: must be at least 1");
         }
         scene.set_particle_count(n);
-        scene.revalidate(path).context("--particles")?;
+        simulation::check_scene(&scene, path).context("--particles")?;
     }
     Ok(scene)
 }

@@ -64,8 +64,8 @@ fn default_ramp_width() -> f64 {
 impl BurnSpec {
     /// The id of the material the front lights.
     fn material(&self, context: &Context) -> Result<usize, (String, String)> {
-        reacting_material(self.material.as_deref(), context, "reacting", |eos| {
-            matches!(eos, Eos::Reacting(_))
+        reacting_material(self.material.as_deref(), context, "reacting", |id| {
+            matches!(context.materials.eos(id), Eos::Reacting(_))
         })
     }
 
@@ -245,8 +245,9 @@ impl Effect for Burn {
 
     #[inline]
     fn material_state(&self, i: usize, material: u32, state: &mut MaterialState) {
+        // a reacting material reads λ alone
         if material == self.material {
-            state.reacted = self.fraction[i];
+            state.extra[0] = self.fraction[i];
         }
     }
 

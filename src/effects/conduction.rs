@@ -88,7 +88,9 @@ impl Effect for Conduction {
 
     fn start<const D: usize>(&mut self, particles: &Particles<D>) {
         self.rate = vec![0.0; particles.len()];
-        self.switch.start(particles);
+        if let Some(switch) = &mut self.switch {
+            switch.start(particles);
+        }
     }
 
     fn before_density<const D: usize>(
@@ -96,11 +98,18 @@ impl Effect for Conduction {
         evaluation: &Evaluation,
         particles: &Particles<D>,
     ) {
-        self.switch.before_density(evaluation, particles);
+        if let Some(switch) = &mut self.switch {
+            switch.before_density(evaluation, particles);
+        }
     }
 
     #[inline]
-    fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut ConductionSum) {
+    fn pair<const D: usize>(
+        &self,
+        pair: &Pair<D>,
+        _force: &mut PairForce,
+        sum: &mut ConductionSum,
+    ) {
         let p = pair.particles;
         let (i, j) = (pair.i, pair.j);
         let f_mean = 0.5 * (pair.f_i + pair.f_j);
@@ -112,11 +121,13 @@ impl Effect for Conduction {
         sum.rate +=
             p.m[j] * Self::pair_rate(alpha, p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
         sum.pairs += 1;
-        self.switch.pair(pair, force, &mut sum.laplacian);
+        if let Some(switch) = &self.switch {
+            switch.pair(pair, &mut sum.laplacian);
+        }
     }
 
     #[inline]
-    fn heating<const D: usize>(
+    fn pair_heating<const D: usize>(
         &self,
         _i: usize,
         _particles: &Particles<D>,
@@ -128,12 +139,16 @@ impl Effect for Conduction {
     fn record_pairs(&mut self, i: usize, sum: ConductionSum) {
         self.rate[i] = sum.rate;
         self.pairs += sum.pairs;
-        self.switch.record_pairs(i, sum.laplacian);
+        if let Some(switch) = &mut self.switch {
+            switch.record_pairs(i, sum.laplacian);
+        }
     }
 
     fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
         out.push(("du_conduction".into(), self.rate.clone()));
-        self.switch.fields(out);
+        if let Some(switch) = &self.switch {
+            switch.fields(out);
+        }
     }
 
     fn counters(&self, out: &mut Vec<(&'static str, u64)>) {

@@ -9,7 +9,7 @@
 //! each pair equal and opposite.
 
 use super::switch::{relax, Bounds, Coefficients};
-use super::{Effect, Evaluation, Pair, PairForce};
+use super::{Evaluation, Pair};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
@@ -66,18 +66,18 @@ impl ConductionSwitch {
     }
 }
 
-impl Effect for ConductionSwitch {
-    /// ∇²u.
-    type PairSum = f64;
-
-    fn start<const D: usize>(&mut self, particles: &Particles<D>) {
+/// The switch's part in the conduction's hooks (the conduction calls them);
+/// a particle's pair sum is its ∇²u.
+impl ConductionSwitch {
+    /// Allocates each particle's α_u and ∇²u.
+    pub fn start<const D: usize>(&mut self, particles: &Particles<D>) {
         self.coefficients = Coefficients::new(particles.len(), self.bounds);
         self.laplacian = vec![0.0; particles.len()];
     }
 
     /// Advances the evaluated particles' α_u over the time since their last
     /// force pass, with the ∇²u it measured.
-    fn before_density<const D: usize>(
+    pub fn before_density<const D: usize>(
         &mut self,
         evaluation: &Evaluation,
         particles: &Particles<D>,
@@ -91,18 +91,21 @@ impl Effect for ConductionSwitch {
         });
     }
 
+    /// Adds the pair's term of ∇²u.
     #[inline]
-    fn pair<const D: usize>(&self, pair: &Pair<D>, _force: &mut PairForce, sum: &mut f64) {
+    pub fn pair<const D: usize>(&self, pair: &Pair<D>, sum: &mut f64) {
         let p = pair.particles;
         let j = pair.j;
         *sum += 2.0 * p.m[j] / p.rho[j] * (p.e[pair.i] - p.e[j]) * pair.f_i / pair.r;
     }
 
-    fn record_pairs(&mut self, i: usize, sum: f64) {
+    /// Keeps particle i's ∇²u.
+    pub fn record_pairs(&mut self, i: usize, sum: f64) {
         self.laplacian[i] = sum;
     }
 
-    fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
+    /// α_u, as the output column `alpha_conduction`.
+    pub fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
         out.push(("alpha_conduction".into(), self.coefficients.alpha.clone()));
     }
 }

@@ -5,11 +5,12 @@
 //! fault checks and its counters). The solver runs its stages over whatever
 //! set of effects it is given and names none of them.
 //!
-//! A set of effects is itself an effect: `Option<E>` (absent: nothing runs,
-//! nothing is allocated), pairs `(A, B)` and `()`. The set a scene can ask
-//! for is `Registered`, made by the `registry!` line below; adding an effect
-//! is one file and one line there. Dispatch is static: the pair loop is
-//! compiled for the set, so an absent effect costs a test of `None`.
+//! A set of effects is itself an effect: a flat struct with one optional
+//! field per effect, made by [`effect_set!`](crate::effect_set) (absent:
+//! nothing runs, nothing is allocated). The set a scene can ask for is
+//! `Registered`, made by the `registry!` line below; adding an effect is one
+//! file and one line there. Dispatch is static: the pair loop is compiled
+//! for the set, so an absent effect costs a test of `None`.
 
 #[macro_use]
 mod registry;
@@ -27,7 +28,7 @@ pub use evaluation::Evaluation;
 
 use crate::density::DensityState;
 use crate::kernel::KernelAt;
-use crate::materials::{Eos, MaterialState, Materials};
+use crate::materials::{MaterialState, Materials};
 use crate::particles::Particles;
 use crate::space::Vector;
 use serde::de::DeserializeOwned;
@@ -63,13 +64,20 @@ pub struct FileError {
     pub reason: String,
 }
 
+/// How an effect's table reads a file it names (a mechanism): the scene
+/// loader's reader, given the path as the table writes it (relative to the
+/// scene's folder), returns the file's path joined to that folder and its
+/// text, or why it cannot be read (the system's reason, which the effect
+/// words). The effects themselves touch no file.
+pub type ReadFile<'a> = dyn Fn(&Path) -> Result<(PathBuf, String), FileError> + 'a;
+
 /// An effect's scene table, `[effects.<name>]`.
 pub trait EffectSpec: Clone + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned {
     /// The effect the table builds.
     type Effect: Effect;
-    /// Reads the files the table names, relative to the scene's `folder`,
-    /// into the table (so that the scene's hash covers them).
-    fn load_files(&mut self, _folder: &Path) -> Result<(), FileError> {
+    /// Reads the files the table names through `read` into the table (so
+    /// that the scene's hash covers them).
+    fn load_files(&mut self, _read: &ReadFile) -> Result<(), FileError> {
         Ok(())
     }
     /// The first rule the table breaks, as (key inside the table, reason).
@@ -85,12 +93,12 @@ pub trait EffectSpec: Clone + std::fmt::Debug + PartialEq + Serialize + Deserial
 }
 
 /// The material a reaction effect drives: the one `named`, or else the
-/// scene's only material whose EOS is of the `kind` the effect needs.
+/// scene's only material (by id) that `is_kind`, the kind the effect needs.
 pub fn reacting_material(
     named: Option<&str>,
     context: &Context,
     kind: &str,
-    is_kind: impl Fn(&Eos) -> bool,
+    is_kind: impl Fn(usize) -> bool,
 ) -> Result<usize, (String, String)> {
     let materials = context.materials;
     if let Some(name) = named {
@@ -98,9 +106,7 @@ pub fn reacting_material(
             .id(name)
             .ok_or_else(|| ("material".into(), format!("no material named `{name}`")));
     }
-    let candidates: Vec<usize> = (0..materials.len())
-        .filter(|&id| is_kind(materials.eos(id)))
-        .collect();
+    let candidates: Vec<usize> = (0..materials.len()).filter(|&id| is_kind(id)).collect();
     match candidates[..] {
         [id] => Ok(id),
         [] => Err((
@@ -155,8 +161,10 @@ impl<const D: usize> Pair<'_, D> {
 
 /// A pair's terms along r̂_ij per unit m_j: dv_i/dt −= m_j push r̂ and
 /// de_i/dt += m_j heat w; `signal` is the pair's signal speed for the
-/// Courant condition, c_i + c_j − min(w, 0) unless an effect redefines it
-/// (the viscosity's, with its β, replaces it).
+/// Courant condition, c_i + c_j − min(w, 0) to begin with, which an effect
+/// may raise (the viscosity's, with its β) but never lower: each effect
+/// takes the maximum of its own and what it finds, so the order of the
+/// effects does not matter.
 #[derive(Clone, Copy, Debug)]
 pub struct PairForce {
     /// dv_i/dt −= m_j push r̂_ij.
@@ -176,6 +184,36 @@ pub struct Fault {
     pub value: f64,
     /// Why it is not physical.
     pub reason: &'static str,
+}
+
+/// How an effect solved a particle's smoothing length with its density.
+#[derive(Clone, Copy, Debug)]
+pub enum Smoothing {
+    /// h is not this effect's: it stays where it is.
+    Fixed,
+    /// The density state and the iterations it took.
+    Solved(DensityState, usize),
+    /// The iteration did not settle.
+    Unsettled,
+}
+
+/// What an external source gives a particle beyond the pair forces: a
+/// body force (gravity) and a heating rate (a heat source). The solver's
+/// ledger books the momentum and energy it adds, so that conservation is
+/// checked net of it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Source<const D: usize> {
+    /// dv/dt from the source.
+    pub acceleration: Vector<D>,
+    /// de/dt from the source.
+    pub heating: f64,
+}
+
+impl<const D: usize> std::ops::AddAssign for Source<D> {
+    fn add_assign(&mut self, other: Self) {
+        self.acceleration += other.acceleration;
+        self.heating += other.heating;
+    }
 }
 
 /// One effect's part in the stages of a step. Every hook has a default that
@@ -201,16 +239,15 @@ pub trait Effect: Send + Sync {
     }
 
     /// Solves particle i's smoothing length with its density from `h`
-    /// (`sums(h)` gives ρ and ∂ρ/∂h): the state and the iterations used, or
-    /// `Some(None)` if it does not settle. `None`: h is not this effect's.
+    /// (`sums(h)` gives ρ and ∂ρ/∂h).
     fn solve_smoothing<const D: usize>(
         &self,
         _mass: f64,
         _eta: f64,
         _h: f64,
         _sums: &mut impl FnMut(f64) -> (f64, f64),
-    ) -> Option<Option<(DensityState, usize)>> {
-        None
+    ) -> Smoothing {
+        Smoothing::Fixed
     }
 
     /// The smoothing-length iterations of one density pass.
@@ -230,16 +267,30 @@ pub trait Effect: Send + Sync {
     ) {
     }
 
-    /// de/dt of particle i beyond the pair forces: from its pair sum, or a
-    /// local source.
+    /// de/dt of particle i that the effect's pair terms exchange with its
+    /// neighbours beyond the pair force (the conduction's, from its pair
+    /// sum): an exchange, which leaves the total energy as it is.
     #[inline]
-    fn heating<const D: usize>(
+    fn pair_heating<const D: usize>(
         &self,
         _i: usize,
         _particles: &Particles<D>,
         _sum: &Self::PairSum,
     ) -> f64 {
         0.0
+    }
+
+    /// Whether the effect is an external source (`source`): only then does
+    /// the solver ask for it and book what it adds.
+    fn has_source(&self) -> bool {
+        false
+    }
+
+    /// What an external source gives particle i at time `t`: a body force
+    /// and a heating rate, whose momentum and energy the ledger books.
+    #[inline]
+    fn source<const D: usize>(&self, _i: usize, _t: f64, _particles: &Particles<D>) -> Source<D> {
+        Source::default()
     }
 
     /// Keeps what particle i's pairs summed (called once per particle, in order).
@@ -262,180 +313,4 @@ pub trait Effect: Send + Sync {
 
     /// How often the effect's code ran, by effect name.
     fn counters(&self, _out: &mut Vec<(&'static str, u64)>) {}
-}
-
-/// No effect.
-impl Effect for () {
-    type PairSum = ();
-}
-
-/// An effect the scene may leave out: when absent, no hook runs.
-impl<E: Effect> Effect for Option<E> {
-    type PairSum = E::PairSum;
-
-    fn start<const D: usize>(&mut self, particles: &Particles<D>) {
-        if let Some(e) = self {
-            e.start(particles)
-        }
-    }
-
-    fn before_density<const D: usize>(
-        &mut self,
-        evaluation: &Evaluation,
-        particles: &Particles<D>,
-    ) {
-        if let Some(e) = self {
-            e.before_density(evaluation, particles)
-        }
-    }
-
-    fn solve_smoothing<const D: usize>(
-        &self,
-        mass: f64,
-        eta: f64,
-        h: f64,
-        sums: &mut impl FnMut(f64) -> (f64, f64),
-    ) -> Option<Option<(DensityState, usize)>> {
-        self.as_ref()
-            .and_then(|e| e.solve_smoothing::<D>(mass, eta, h, sums))
-    }
-
-    fn record_smoothing(&mut self, iterations: u64) {
-        if let Some(e) = self {
-            e.record_smoothing(iterations)
-        }
-    }
-
-    #[inline]
-    fn material_state(&self, i: usize, material: u32, state: &mut MaterialState) {
-        if let Some(e) = self {
-            e.material_state(i, material, state)
-        }
-    }
-
-    #[inline]
-    fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut E::PairSum) {
-        if let Some(e) = self {
-            e.pair(pair, force, sum)
-        }
-    }
-
-    #[inline]
-    fn heating<const D: usize>(&self, i: usize, particles: &Particles<D>, sum: &E::PairSum) -> f64 {
-        self.as_ref().map_or(0.0, |e| e.heating(i, particles, sum))
-    }
-
-    fn record_pairs(&mut self, i: usize, sum: E::PairSum) {
-        if let Some(e) = self {
-            e.record_pairs(i, sum)
-        }
-    }
-
-    #[inline]
-    fn time_step<const D: usize>(&self, i: usize, particles: &Particles<D>) -> f64 {
-        self.as_ref()
-            .map_or(f64::INFINITY, |e| e.time_step(i, particles))
-    }
-
-    #[inline]
-    fn fault(&self, i: usize) -> Option<Fault> {
-        self.as_ref().and_then(|e| e.fault(i))
-    }
-
-    fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
-        if let Some(e) = self {
-            e.fields(out)
-        }
-    }
-
-    fn counters(&self, out: &mut Vec<(&'static str, u64)>) {
-        if let Some(e) = self {
-            e.counters(out)
-        }
-    }
-}
-
-/// Two effects, run in order: A's hooks before B's.
-impl<A: Effect, B: Effect> Effect for (A, B) {
-    type PairSum = (A::PairSum, B::PairSum);
-
-    fn start<const D: usize>(&mut self, particles: &Particles<D>) {
-        self.0.start(particles);
-        self.1.start(particles);
-    }
-
-    fn before_density<const D: usize>(
-        &mut self,
-        evaluation: &Evaluation,
-        particles: &Particles<D>,
-    ) {
-        self.0.before_density(evaluation, particles);
-        self.1.before_density(evaluation, particles);
-    }
-
-    fn solve_smoothing<const D: usize>(
-        &self,
-        mass: f64,
-        eta: f64,
-        h: f64,
-        sums: &mut impl FnMut(f64) -> (f64, f64),
-    ) -> Option<Option<(DensityState, usize)>> {
-        self.0
-            .solve_smoothing::<D>(mass, eta, h, sums)
-            .or_else(|| self.1.solve_smoothing::<D>(mass, eta, h, sums))
-    }
-
-    fn record_smoothing(&mut self, iterations: u64) {
-        self.0.record_smoothing(iterations);
-        self.1.record_smoothing(iterations);
-    }
-
-    #[inline]
-    fn material_state(&self, i: usize, material: u32, state: &mut MaterialState) {
-        self.0.material_state(i, material, state);
-        self.1.material_state(i, material, state);
-    }
-
-    #[inline]
-    fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut Self::PairSum) {
-        self.0.pair(pair, force, &mut sum.0);
-        self.1.pair(pair, force, &mut sum.1);
-    }
-
-    #[inline]
-    fn heating<const D: usize>(
-        &self,
-        i: usize,
-        particles: &Particles<D>,
-        sum: &Self::PairSum,
-    ) -> f64 {
-        self.0.heating(i, particles, &sum.0) + self.1.heating(i, particles, &sum.1)
-    }
-
-    fn record_pairs(&mut self, i: usize, sum: Self::PairSum) {
-        self.0.record_pairs(i, sum.0);
-        self.1.record_pairs(i, sum.1);
-    }
-
-    #[inline]
-    fn time_step<const D: usize>(&self, i: usize, particles: &Particles<D>) -> f64 {
-        self.0
-            .time_step(i, particles)
-            .min(self.1.time_step(i, particles))
-    }
-
-    #[inline]
-    fn fault(&self, i: usize) -> Option<Fault> {
-        self.0.fault(i).or_else(|| self.1.fault(i))
-    }
-
-    fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
-        self.0.fields(out);
-        self.1.fields(out);
-    }
-
-    fn counters(&self, out: &mut Vec<(&'static str, u64)>) {
-        self.0.counters(out);
-        self.1.counters(out);
-    }
 }

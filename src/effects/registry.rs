@@ -1,5 +1,177 @@
-//! The macros that turn the list of registered effects into the scene's
-//! `[effects]` table and the set of effects it builds.
+//! The macros that turn a list of effects into one flat set of effects:
+//! `effect_set!` makes the set (a struct with one optional field per
+//! effect, and the `Effect` that runs each present one in order), and
+//! `registry!` the scene's `[effects]` table with the set it builds.
+
+/// `effect_set! { pub struct Set / Sums { name: EffectType, ... } }` makes
+/// `Set`, one `Option` field per effect (absent: none of its hooks runs and
+/// it allocates nothing), `Sums`, what each sums over a particle's pairs,
+/// and the `Effect` of the whole set: every hook of every present effect,
+/// in the order listed. The pair loop is compiled for the set, so no hook
+/// is a virtual call. Code outside the crate makes its own set the same
+/// way, the registered effects among its fields.
+#[macro_export]
+macro_rules! effect_set {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $set:ident / $sums:ident { $($name:ident: $effect:ty),* $(,)? }
+    ) => {
+        $(#[$meta])*
+        #[derive(Default)]
+        $vis struct $set {
+            $(
+                #[doc = concat!("The `", stringify!($name), "` effect, if switched on.")]
+                pub $name: Option<$effect>,
+            )*
+        }
+
+        #[doc = concat!("What each effect of [`", stringify!($set), "`] sums over a particle's pairs.")]
+        #[derive(Clone, Copy, Default)]
+        $vis struct $sums {
+            $(
+                #[doc = concat!("The `", stringify!($name), "` effect's sum.")]
+                pub $name: <$effect as $crate::effects::Effect>::PairSum,
+            )*
+        }
+
+        impl $crate::effects::Effect for $set {
+            type PairSum = $sums;
+
+            fn start<const D: usize>(&mut self, particles: &$crate::particles::Particles<D>) {
+                $(if let Some(effect) = &mut self.$name {
+                    effect.start(particles);
+                })*
+            }
+
+            fn before_density<const D: usize>(
+                &mut self,
+                evaluation: &$crate::effects::Evaluation,
+                particles: &$crate::particles::Particles<D>,
+            ) {
+                $(if let Some(effect) = &mut self.$name {
+                    effect.before_density(evaluation, particles);
+                })*
+            }
+
+            fn solve_smoothing<const D: usize>(
+                &self,
+                mass: f64,
+                eta: f64,
+                h: f64,
+                sums: &mut impl FnMut(f64) -> (f64, f64),
+            ) -> $crate::effects::Smoothing {
+                $(if let Some(effect) = &self.$name {
+                    match effect.solve_smoothing::<D>(mass, eta, h, sums) {
+                        $crate::effects::Smoothing::Fixed => {}
+                        solved => return solved,
+                    }
+                })*
+                $crate::effects::Smoothing::Fixed
+            }
+
+            fn record_smoothing(&mut self, iterations: u64) {
+                $(if let Some(effect) = &mut self.$name {
+                    effect.record_smoothing(iterations);
+                })*
+            }
+
+            #[inline]
+            fn material_state(
+                &self,
+                i: usize,
+                material: u32,
+                state: &mut $crate::materials::MaterialState,
+            ) {
+                $(if let Some(effect) = &self.$name {
+                    effect.material_state(i, material, state);
+                })*
+            }
+
+            #[inline]
+            fn pair<const D: usize>(
+                &self,
+                pair: &$crate::effects::Pair<D>,
+                force: &mut $crate::effects::PairForce,
+                sum: &mut $sums,
+            ) {
+                $(if let Some(effect) = &self.$name {
+                    effect.pair(pair, force, &mut sum.$name);
+                })*
+            }
+
+            #[inline]
+            fn pair_heating<const D: usize>(
+                &self,
+                i: usize,
+                particles: &$crate::particles::Particles<D>,
+                sum: &$sums,
+            ) -> f64 {
+                let mut heating = 0.0;
+                $(if let Some(effect) = &self.$name {
+                    heating += effect.pair_heating(i, particles, &sum.$name);
+                })*
+                heating
+            }
+
+            fn has_source(&self) -> bool {
+                false $(|| self.$name.as_ref().is_some_and(|effect| effect.has_source()))*
+            }
+
+            #[inline]
+            fn source<const D: usize>(
+                &self,
+                i: usize,
+                t: f64,
+                particles: &$crate::particles::Particles<D>,
+            ) -> $crate::effects::Source<D> {
+                let mut source = $crate::effects::Source::default();
+                $(if let Some(effect) = &self.$name {
+                    source += effect.source(i, t, particles);
+                })*
+                source
+            }
+
+            fn record_pairs(&mut self, i: usize, sum: $sums) {
+                $(if let Some(effect) = &mut self.$name {
+                    effect.record_pairs(i, sum.$name);
+                })*
+            }
+
+            #[inline]
+            fn time_step<const D: usize>(
+                &self,
+                i: usize,
+                particles: &$crate::particles::Particles<D>,
+            ) -> f64 {
+                let mut dt = f64::INFINITY;
+                $(if let Some(effect) = &self.$name {
+                    dt = dt.min(effect.time_step(i, particles));
+                })*
+                dt
+            }
+
+            #[inline]
+            fn fault(&self, i: usize) -> Option<$crate::effects::Fault> {
+                $(if let Some(fault) = self.$name.as_ref().and_then(|effect| effect.fault(i)) {
+                    return Some(fault);
+                })*
+                None
+            }
+
+            fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
+                $(if let Some(effect) = &self.$name {
+                    effect.fields(out);
+                })*
+            }
+
+            fn counters(&self, out: &mut Vec<(&'static str, u64)>) {
+                $(if let Some(effect) = &self.$name {
+                    effect.counters(out);
+                })*
+            }
+        }
+    };
+}
 
 /// `registry! { name: Spec, ... }` makes the scene's `[effects]` table
 /// (`EffectsSpec`, one optional table per name), its validation and the set
@@ -16,8 +188,13 @@ macro_rules! registry {
             )*
         }
 
-        /// Every effect a scene can switch on, each present or not.
-        pub type Registered = nest_type!($(Option<<$spec as EffectSpec>::Effect>),*);
+        effect_set! {
+            /// Every effect a scene can switch on, each present or not, run in
+            /// the registry's order.
+            pub struct Registered / RegisteredSums {
+                $($name: <$spec as EffectSpec>::Effect),*
+            }
+        }
 
         impl EffectsSpec {
             /// The first rule a table breaks, as (`effects.<name>.<key>`, reason).
@@ -30,10 +207,11 @@ macro_rules! registry {
                 Ok(())
             }
 
-            /// Reads the files the switched-on effects' tables name.
-            pub fn load_files(&mut self, folder: &std::path::Path) -> Result<(), FileError> {
+            /// Reads the files the switched-on effects' tables name, each
+            /// through `read` (the scene loader's).
+            pub fn load_files(&mut self, read: &ReadFile) -> Result<(), FileError> {
                 $(if let Some(spec) = &mut self.$name {
-                    spec.load_files(folder)?;
+                    spec.load_files(read)?;
                 })*
                 Ok(())
             }
@@ -45,18 +223,10 @@ macro_rules! registry {
 
             /// The switched-on effects, built from their validated tables.
             pub fn build(&self, context: &Context) -> Registered {
-                nest_value!($(self.$name.as_ref().map(|spec| spec.build(context))),*)
+                Registered {
+                    $($name: self.$name.as_ref().map(|spec| spec.build(context)),)*
+                }
             }
         }
     };
-}
-
-macro_rules! nest_type {
-    () => { () };
-    ($first:ty $(, $rest:ty)*) => { ($first, nest_type!($($rest),*)) };
-}
-
-macro_rules! nest_value {
-    () => { () };
-    ($first:expr $(, $rest:expr)*) => { ($first, nest_value!($($rest),*)) };
 }

@@ -2,7 +2,7 @@
 //! summation density, per particle, by Newton–Raphson, with the grad-h
 //! factor Ω. Without this effect every particle keeps the h it started with.
 
-use super::{Context, Effect, EffectSpec};
+use super::{Context, Effect, EffectSpec, Smoothing};
 use crate::density::{omega, DensityState};
 use serde::{Deserialize, Serialize};
 
@@ -101,8 +101,11 @@ impl Effect for AdaptiveSmoothing {
         eta: f64,
         h: f64,
         sums: &mut impl FnMut(f64) -> (f64, f64),
-    ) -> Option<Option<(DensityState, usize)>> {
-        Some(self.solve::<D>(mass, eta, h, sums))
+    ) -> Smoothing {
+        match self.solve::<D>(mass, eta, h, sums) {
+            Some((state, iterations)) => Smoothing::Solved(state, iterations),
+            None => Smoothing::Unsettled,
+        }
     }
 
     fn record_smoothing(&mut self, iterations: u64) {

@@ -82,7 +82,9 @@ impl Effect for Viscosity {
     type PairSum = (u64, FlowSum);
 
     fn start<const D: usize>(&mut self, particles: &Particles<D>) {
-        self.switch.start(particles);
+        if let Some(switch) = &mut self.switch {
+            switch.start(particles);
+        }
     }
 
     fn before_density<const D: usize>(
@@ -90,14 +92,16 @@ impl Effect for Viscosity {
         evaluation: &Evaluation,
         particles: &Particles<D>,
     ) {
-        self.switch.before_density(evaluation, particles);
+        if let Some(switch) = &mut self.switch {
+            switch.before_density(evaluation, particles);
+        }
     }
 
     #[inline]
     fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut Self::PairSum) {
         let p = pair.particles;
         let (c_i, c_j) = (pair.c_i, p.c[pair.j]);
-        force.signal = self.signal_speed(pair.w, c_i, c_j);
+        force.signal = force.signal.max(self.signal_speed(pair.w, c_i, c_j));
         if pair.w < 0.0 {
             let alpha = self
                 .switch
@@ -109,16 +113,22 @@ impl Effect for Viscosity {
             force.heat += 0.5 * viscous;
             sum.0 += 1;
         }
-        self.switch.pair(pair, force, &mut sum.1);
+        if let Some(switch) = &self.switch {
+            switch.pair(pair, &mut sum.1);
+        }
     }
 
     fn record_pairs(&mut self, i: usize, sum: Self::PairSum) {
         self.approaching_pairs += sum.0;
-        self.switch.record_pairs(i, sum.1);
+        if let Some(switch) = &mut self.switch {
+            switch.record_pairs(i, sum.1);
+        }
     }
 
     fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
-        self.switch.fields(out);
+        if let Some(switch) = &self.switch {
+            switch.fields(out);
+        }
     }
 
     fn counters(&self, out: &mut Vec<(&'static str, u64)>) {

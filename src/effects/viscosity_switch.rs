@@ -23,7 +23,7 @@
 //!   force passes.
 
 use super::switch::{relax, Bounds, Coefficients};
-use super::{Effect, Evaluation, Pair};
+use super::{Evaluation, Pair};
 use crate::kernel::SUPPORT;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
@@ -193,10 +193,10 @@ impl ViscositySwitch {
     }
 }
 
-impl Effect for ViscositySwitch {
-    type PairSum = FlowSum;
-
-    fn start<const D: usize>(&mut self, particles: &Particles<D>) {
+/// The switch's part in the viscosity's hooks (the viscosity calls them).
+impl ViscositySwitch {
+    /// Allocates each particle's α and flow.
+    pub fn start<const D: usize>(&mut self, particles: &Particles<D>) {
         let n = particles.len();
         self.coefficients = Coefficients::new(n, self.bounds);
         self.dim = D;
@@ -207,7 +207,7 @@ impl Effect for ViscositySwitch {
 
     /// Advances the evaluated particles' α over the time since their last
     /// force pass, with what it measured.
-    fn before_density<const D: usize>(
+    pub fn before_density<const D: usize>(
         &mut self,
         evaluation: &Evaluation,
         particles: &Particles<D>,
@@ -229,13 +229,9 @@ impl Effect for ViscositySwitch {
         }
     }
 
+    /// Adds the pair to what the particle's flow sums.
     #[inline]
-    fn pair<const D: usize>(
-        &self,
-        pair: &Pair<D>,
-        _force: &mut super::PairForce,
-        sum: &mut FlowSum,
-    ) {
+    pub fn pair<const D: usize>(&self, pair: &Pair<D>, sum: &mut FlowSum) {
         let p = pair.particles;
         let (i, j) = (pair.i, pair.j);
         let weight = p.m[j] / pair.rho_i;
@@ -258,7 +254,8 @@ impl Effect for ViscositySwitch {
         }
     }
 
-    fn record_pairs(&mut self, i: usize, sum: FlowSum) {
+    /// Keeps the flow that particle i's pairs measured.
+    pub fn record_pairs(&mut self, i: usize, sum: FlowSum) {
         let g = sum.gradient;
         let dim = self.dim;
         let divergence: f64 = (0..dim).map(|a| g[a][a]).sum();
@@ -279,7 +276,8 @@ impl Effect for ViscositySwitch {
         };
     }
 
-    fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
+    /// α_i, as the output column `alpha_viscosity`.
+    pub fn fields(&self, out: &mut Vec<(String, Vec<f64>)>) {
         out.push(("alpha_viscosity".into(), self.coefficients.alpha.clone()));
     }
 }

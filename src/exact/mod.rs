@@ -1,230 +1,163 @@
 //! Reference solutions the particles are measured against.
+//!
+//! Every kind of reference a scene's `[exact]` table can name is one file
+//! behind one contract (`ExactKind`): its table (the serde type of
+//! `[exact] kind = "..."`), the check that a scene is one it describes
+//! (errors naming the scene's key), and its construction, a `Reference`
+//! that the norms, figures and plots read. The `references!` line below
+//! registers each; adding a reference is one file and one line there. The
+//! closed-form and semi-analytic solutions they are built on (`riemann`,
+//! `sedov`, `cj`, `znd`, `noh`) are files of their own, usable alone.
 
+pub mod checks;
 pub mod cj;
+pub mod detonation;
 pub mod noh;
+pub mod noh_implosion;
 pub mod reactor;
 pub mod reference;
+pub mod refined;
 pub mod riemann;
 pub mod riemann_eos;
 pub mod sedov;
+pub mod sedov_blast;
+pub mod shock_tube;
+pub mod vortex;
 pub mod znd;
+pub mod znd_detonation;
 
-use crate::effects::{Context, EffectSpec};
-use crate::materials::Eos;
-use crate::scene::{ExactSpec, GreshoVortex, Region, Scene};
-pub use reference::{
-    Detonation, NohImplosion, Reference, SedovBlast, ShockTube, Vortex, ZndDetonation,
-};
+use crate::materials::Materials;
+use crate::scene::{ExactTable, Scene};
+use crate::snapshot::Snapshot;
+pub use reference::Reference;
 pub use riemann::Primitive;
-use riemann_eos::{EosRiemannProblem, Fluid};
+use serde::de::DeserializeOwned;
 
 /// Why a scene's exact solution cannot be made.
 #[derive(Debug, thiserror::Error)]
 pub enum ExactError {
-    /// The scene lacks what the solution describes (validated scenes do not).
+    /// The scene lacks what the solution describes (checked scenes do not).
     #[error("the {solution} solution needs {what}")]
     Unsuited {
+        /// The reference's kind.
         solution: &'static str,
+        /// What the scene lacks.
         what: String,
     },
+    /// The exact Riemann solution could not be found.
     #[error(transparent)]
     Riemann(#[from] riemann::RiemannError),
+    /// The Sedov similarity solution could not be found.
     #[error(transparent)]
     Sedov(#[from] sedov::SedovError),
+    /// The CJ state of the explosive could not be found.
     #[error(transparent)]
     Detonation(#[from] cj::CjError),
+    /// The ZND solution could not be found.
     #[error(transparent)]
     Znd(#[from] znd::ZndError),
+    /// The refined run could not be made.
     #[error("refined reference: {0}")]
     Refined(String),
 }
 
-/// The reference a scene names, if any.
-pub fn for_scene(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactError> {
-    let Some(spec) = &scene.exact else {
-        return Ok(None);
+/// What a reference that is itself a run of a scene (the refined run) asks
+/// of the harness that runs scenes: that scene's snapshots at its output
+/// times.
+pub trait Runs {
+    /// The snapshots of a run of `scene`, made now or kept from before.
+    fn snapshots(&self, scene: &Scene) -> Result<Vec<Snapshot>, String>;
+}
+
+/// One kind of reference, as its `[exact]` table reads.
+pub trait ExactKind: std::fmt::Debug {
+    /// What the errors are measured against, in words.
+    fn describe(&self) -> &'static str;
+
+    /// Whether the scene is one the reference describes: the first rule it
+    /// breaks, as (the scene's key, reason).
+    fn check(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)>;
+
+    /// The reference of a checked scene; `runs` runs a scene it needs.
+    fn build(&self, scene: &Scene, runs: &dyn Runs) -> Result<Box<dyn Reference>, ExactError>;
+}
+
+/// `references! { kind: Table, ... }`: the kinds an `[exact]` table may
+/// name, each read into its table type.
+macro_rules! references {
+    ($($kind:ident: $table:ty),* $(,)?) => {
+        /// The kinds an `[exact]` table may name, in the registry's order.
+        pub const KINDS: &[&str] = &[$(stringify!($kind)),*];
+
+        /// The reference kind an `[exact]` table names, read into its table;
+        /// errors name the key (`exact.<key>`).
+        pub fn kind_of(table: &ExactTable) -> Result<Box<dyn ExactKind>, (String, String)> {
+            match table.kind.as_str() {
+                $(stringify!($kind) => Ok(Box::new(read::<$table>(table)?)),)*
+                other => Err((
+                    "exact.kind".into(),
+                    format!("unknown reference `{other}`: one of {}", KINDS.join(", ")),
+                )),
+            }
+        }
     };
-    let materials = scene.materials();
-    let unsuited = |solution, what: &str| ExactError::Unsuited {
-        solution,
-        what: what.to_string(),
-    };
-    let gamma = |solution, region: &Region| {
-        region
-            .material_id(&materials)
-            .and_then(|id| materials.gamma(id))
-            .ok_or_else(|| unsuited(solution, "an ideal gas"))
-    };
-    match spec {
-        ExactSpec::Riemann {
-            analysis_lower,
-            analysis_upper,
-        } => {
-            let mut sides = scene.regions.clone();
-            sides.sort_by(|a, b| a.lower[0].total_cmp(&b.lower[0]));
-            let side = |r: &Region| {
-                let fluid = match r.material_id(&materials).map(|id| materials.eos(id)) {
-                    Some(Eos::IdealGas(gas)) => Fluid::IdealGas(*gas),
-                    Some(Eos::Jwl(jwl)) => Fluid::Jwl(*jwl),
-                    _ => return Err(unsuited("Riemann", "an ideal gas or JWL products")),
-                };
-                let state = Primitive {
-                    rho: r.rho,
-                    v: r.v.as_ref().map_or(0.0, |v| v[0]),
-                    p: fluid.pressure(r.rho, r.energy(&materials)),
-                };
-                Ok((fluid, state))
-            };
-            let problem =
-                EosRiemannProblem::new(side(&sides[0])?, side(&sides[1])?, sides[0].upper[0])?;
-            Ok(Some(Box::new(ShockTube {
-                problem,
-                lower: *analysis_lower,
-                upper: *analysis_upper,
-            })))
-        }
-        ExactSpec::Sedov { analysis_radius } => {
-            let gamma = gamma("Sedov", &scene.regions[0])?;
-            let blast = scene
-                .blast
-                .as_ref()
-                .ok_or_else(|| unsuited("Sedov", "a blast"))?;
-            let geometry = sedov::Geometry::from_dim(scene.dim)
-                .ok_or_else(|| unsuited("Sedov", "a dimension of 1, 2 or 3"))?;
-            // A 1D blast drives two planar waves; the planar solution's E is one half space's.
-            let energy = if scene.dim == 1 {
-                0.5 * blast.energy
-            } else {
-                blast.energy
-            };
-            let solution =
-                sedov::SedovSolution::new(gamma, geometry, energy, scene.regions[0].rho)?;
-            Ok(Some(Box::new(SedovBlast {
-                solution,
-                center: blast.center.clone(),
-                analysis_radius: *analysis_radius,
-            })))
-        }
-        ExactSpec::Noh {
-            center,
-            speed,
-            analysis_radius,
-            core_radius,
-        } => {
-            let solution = noh::NohSolution {
-                gamma: gamma("Noh", &scene.regions[0])?,
-                dim: scene.dim,
-                rho0: scene.regions[0].rho,
-                speed: speed.unwrap_or(1.0),
-            };
-            Ok(Some(Box::new(NohImplosion {
-                solution,
-                center: center.clone(),
-                analysis_radius: *analysis_radius,
-                core_radius: *core_radius,
-            })))
-        }
-        ExactSpec::Vortex {
-            center,
-            analysis_radius,
-        } => {
-            let region = &scene.regions[0];
-            let gamma = gamma("vortex", region)?;
-            let p_center = (gamma - 1.0) * region.rho * region.energy(&materials);
-            Ok(Some(Box::new(Vortex {
-                vortex: GreshoVortex { p_center },
-                rho: region.rho,
-                center: center.clone(),
-                analysis_radius: *analysis_radius,
-            })))
-        }
-        ExactSpec::Znd { window, fit_from } => {
-            let context = Context {
-                dim: scene.dim,
-                materials: &materials,
-            };
-            let unshocked = scene.unshocked_region();
-            let what =
-                "a heat-releasing gas at the upper end, driven by one-step Arrhenius kinetics";
-            let gas = unshocked
-                .material_id(&materials)
-                .filter(|&id| {
-                    scene
-                        .effects
-                        .kinetics
-                        .as_ref()
-                        .is_some_and(|k| k.advances(id, &context))
-                })
-                .and_then(|id| materials.heat_release(id))
-                .ok_or_else(|| unsuited("ZND", what))?;
-            let kinetics = scene.effects.kinetics.as_ref();
-            let (k, order, activation) = kinetics
-                .and_then(|k| k.arrhenius())
-                .ok_or_else(|| unsuited("ZND", what))?;
-            let product = kinetics
-                .and_then(|k| k.product())
-                .ok_or_else(|| unsuited("ZND", what))?;
-            let p0 = unshocked
-                .p
-                .ok_or_else(|| unsuited("ZND", "the unshocked pressure p"))?;
-            let solution = znd::ZndSolution::new(znd::ZndProblem {
-                gamma: gas.gamma,
-                q: gas.q,
-                rho0: unshocked.rho,
-                p0,
-                k,
-                order,
-                activation,
-                overdrive: 1.0,
-            })?;
-            Ok(Some(Box::new(ZndDetonation::new(
-                solution,
-                unshocked.v.as_ref().map_or(0.0, |v| v[0]),
-                scene.domain.lower[0],
-                *window,
-                *fit_from,
-                product.to_string(),
-            ))))
-        }
-        // it runs the scene: the harness makes it (`simulation::reference_for`)
-        ExactSpec::Refined { .. } => Err(unsuited(
-            "refined",
-            "a run of the scene, which `simulation::reference_for` makes",
-        )),
-        ExactSpec::Reactor { reference } => {
-            let reactor = reactor::Reactor::new(scene, *reference).ok_or_else(|| {
-                unsuited("reactor", "kinetics with a closed form or the integrator")
-            })?;
-            Ok(Some(Box::new(reactor)))
-        }
-        ExactSpec::Detonation { origin, fit_from } => {
-            let context = Context {
-                dim: scene.dim,
-                materials: &materials,
-            };
-            let (explosive, _) = scene
-                .detonation_explosive(&context)
-                .map_err(|reason| unsuited("detonation", &reason))?;
-            let origin = match (origin, &scene.effects.burn) {
-                (Some(origin), _) => origin[0],
-                (None, Some(burn)) => burn.origin[0],
-                (None, None) => return Err(unsuited("detonation", "an origin")),
-            };
-            // λ: the burn's reacted fraction, or the kinetics' product species
-            let column = match (&scene.effects.burn, &scene.effects.kinetics) {
-                (Some(_), _) => Some("burn_fraction".to_string()),
-                (None, Some(kinetics)) => kinetics.product().map(str::to_string),
-                (None, None) => None,
-            };
-            let wave = cj::TaylorWave::new(&explosive.products, explosive.e0)?;
-            Ok(Some(Box::new(Detonation {
-                wave,
-                origin,
-                lower: scene.domain.lower[0],
-                upper: scene.domain.upper[0],
-                fit_from: fit_from.unwrap_or(0.5 * scene.end_time),
-                column,
-            })))
-        }
+}
+
+// The registry: one line per kind of reference a scene can name.
+references! {
+    riemann: shock_tube::ShockTubeSpec,
+    sedov: sedov_blast::SedovSpec,
+    noh: noh_implosion::NohSpec,
+    vortex: vortex::VortexSpec,
+    detonation: detonation::DetonationSpec,
+    znd: znd_detonation::ZndSpec,
+    reactor: reactor::ReactorSpec,
+    refined: refined::RefinedSpec,
+}
+
+/// A table's keys (all but `kind`) read into the kind's table type.
+fn read<T: DeserializeOwned>(table: &ExactTable) -> Result<T, (String, String)> {
+    let value = toml::Value::Table(table.keys.clone());
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let key = match e.path().to_string().as_str() {
+            "." => "exact".to_string(),
+            path => format!("exact.{path}"),
+        };
+        (
+            key,
+            crate::scene::bounded(e.into_inner().to_string().trim_end()),
+        )
+    })
+}
+
+/// The reference kind a scene names, if any.
+pub fn scene_kind(scene: &Scene) -> Result<Option<Box<dyn ExactKind>>, (String, String)> {
+    scene.exact.as_ref().map(kind_of).transpose()
+}
+
+/// Whether the scene's `[exact]` table (if any) is well formed and
+/// describes the scene: the first rule broken, as (key, reason).
+pub fn check(scene: &Scene) -> Result<(), (String, String)> {
+    match scene_kind(scene)? {
+        Some(kind) => kind.check(scene, &scene.materials()),
+        None => Ok(()),
     }
+}
+
+/// What the scene's errors are measured against, in words ("" without an
+/// `[exact]` table, or with one that does not read).
+pub fn describe(scene: &Scene) -> &'static str {
+    match scene_kind(scene) {
+        Ok(Some(kind)) => kind.describe(),
+        _ => "",
+    }
+}
+
+/// The reference the scene names, if any; `runs` runs a scene it needs.
+pub fn for_scene(scene: &Scene, runs: &dyn Runs) -> Result<Option<Box<dyn Reference>>, ExactError> {
+    let kind = scene_kind(scene).map_err(|(key, reason)| ExactError::Unsuited {
+        solution: "scene's",
+        what: format!("a readable [exact] table ({key}: {reason})"),
+    })?;
+    kind.map(|kind| kind.build(scene, runs)).transpose()
 }

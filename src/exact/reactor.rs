@@ -7,12 +7,94 @@
 //! every run, never stored. ρ and v = 0 are the region's; p is the EOS's at
 //! the reference composition.
 
+use super::checks::{fail, unsuited};
 use super::reference::Reference;
 use super::riemann::Primitive;
+use super::{ExactError, ExactKind, Runs};
+use crate::domain::Boundary;
 use crate::effects::kinetics::Kinetics;
 use crate::effects::{Context, EffectSpec};
 use crate::materials::Materials;
-use crate::scene::{ReactorReference, Scene};
+use crate::scene::Scene;
+use serde::{Deserialize, Serialize};
+
+/// `[exact] kind = "reactor"`: a uniform periodic box at rest of the
+/// kinetics' material, every particle a constant-volume reactor at the
+/// region's (ρ, e), whose composition is the `reference`'s.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReactorSpec {
+    /// What the composition is measured against.
+    pub reference: ReactorReference,
+}
+
+/// What a reactor's composition is measured against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReactorReference {
+    /// The closed form of a chain of first-order reactions without
+    /// activation (`Mechanism::first_order_chain`).
+    ClosedForm,
+    /// The code's own integrator, one reactor integrated from t = 0 to each
+    /// output time at a tolerance of 1e-10 (computed for every run, never stored).
+    Integrator,
+}
+
+impl ExactKind for ReactorSpec {
+    fn describe(&self) -> &'static str {
+        match self.reference {
+            ReactorReference::ClosedForm => "closed form",
+            ReactorReference::Integrator => "integrator at tolerance 1e-10",
+        }
+    }
+
+    fn check(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
+        let context = Context {
+            dim: scene.dim,
+            materials,
+        };
+        let kinetics = scene.effects.kinetics.as_ref();
+        let region = &scene.regions[0];
+        let at_rest = region
+            .v
+            .as_ref()
+            .is_none_or(|v| v.iter().all(|&v| v == 0.0))
+            && region.velocity.is_none()
+            && region.perturbation.is_none()
+            && scene.blast.is_none();
+        let reacting = region
+            .material_id(materials)
+            .zip(kinetics)
+            .is_some_and(|(id, kinetics)| kinetics.advances(id, &context));
+        let periodic = scene
+            .domain
+            .boundary
+            .iter()
+            .all(|&b| b == Boundary::Periodic);
+        if !(scene.regions.len() == 1 && at_rest && reacting && periodic) {
+            return fail(
+                "exact.kind",
+                "reactor needs kinetics and one region of its material at rest (no v, perturbation or blast) in a periodic box",
+            );
+        }
+        let chain = kinetics
+            .and_then(|k| k.mechanism())
+            .and_then(|m| m.first_order_chain());
+        if self.reference == ReactorReference::ClosedForm && chain.is_none() {
+            return fail(
+                "exact.reference",
+                "closed_form needs a chain of first-order reactions without activation (species k → k + 1, distinct rates): use \"integrator\"",
+            );
+        }
+        Ok(())
+    }
+
+    fn build(&self, scene: &Scene, _runs: &dyn Runs) -> Result<Box<dyn Reference>, ExactError> {
+        let reactor = Reactor::new(scene, self.reference)
+            .ok_or_else(|| unsuited("reactor", "kinetics with a closed form or the integrator"))?;
+        Ok(Box::new(reactor))
+    }
+}
 
 /// The tolerance of the integrated reference.
 pub const REFERENCE_TOLERANCE: f64 = 1e-10;

@@ -1,21 +1,13 @@
 //! Glass initial conditions: random points relaxed in a periodic box until
-//! their density is uniform, cached under target/glass.
-//!
-//! The cache file's name holds everything the points depend on: a
-//! build-time fingerprint of the code the relaxation runs (this file,
-//! `kernel.rs`, `neighbors.rs`, `domain.rs`, `space.rs`; `BLASTSPH_GLASS_HASH`
-//! from `src/build.rs`), the relaxation's parameters, and the dimension,
-//! count, seed and box. The file keeps the relaxation's report beside the
-//! points, so that a glass read from the cache still says whether it
-//! converged.
+//! their density is uniform. The initial conditions ask a [`Glasses`] for
+//! them: [`Relaxed`] relaxes each anew, the harness keeps them in a cache
+//! (`simulation::glass_cache`), so that sweeps relax each glass once.
 
 use crate::domain::{Boundary, Domain};
-use crate::io;
 use crate::kernel::{Kernel, KernelKind, SUPPORT};
 use crate::neighbors::CellGrid;
 use crate::space::Vector;
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
 
 /// Relaxation stops once the rms density noise, measured with the cubic
 /// spline at η = [`ETA`], is below this.
@@ -39,29 +31,50 @@ pub struct GlassReport {
     pub converged: bool,
 }
 
-/// A glass of `count` points in the box: random points relaxed, in a periodic
-/// box, until the density is uniform, and how the relaxation ended (a glass
-/// that did not reach [`NOISE_TARGET`] is returned all the same, with
-/// `converged` false). Deterministic for a seed, and cached under target/
-/// with its report so that sweeps reuse it.
+/// Where the initial conditions get their glasses: relaxed now, or kept
+/// from an earlier relaxation (the harness keeps them; the core touches no
+/// file).
+pub trait Glasses: Sync {
+    /// A glass of `count` points in the periodic box [0, L) of sides
+    /// `lengths` (one per axis), relaxed from `seed` as [`relax`] does, and
+    /// how its relaxation ended; the points' coordinates one point after
+    /// another.
+    fn glass(&self, lengths: &[f64], count: usize, seed: u64) -> (Vec<f64>, GlassReport);
+}
+
+/// Every glass relaxed anew.
+pub struct Relaxed;
+
+impl Glasses for Relaxed {
+    fn glass(&self, lengths: &[f64], count: usize, seed: u64) -> (Vec<f64>, GlassReport) {
+        fn flat<const D: usize>(
+            (points, report): (Vec<Vector<D>>, GlassReport),
+        ) -> (Vec<f64>, GlassReport) {
+            (points.iter().flat_map(|p| p.0).collect(), report)
+        }
+        match lengths.len() {
+            1 => flat(relax::<1>(lengths, count, seed)),
+            2 => flat(relax::<2>(lengths, count, seed)),
+            _ => flat(relax::<3>(lengths, count, seed)),
+        }
+    }
+}
+
+/// A glass of `count` points in the box [lower, upper] from `glasses`,
+/// shifted from the relaxation's box at the origin.
 pub fn glass_in_box<const D: usize>(
+    glasses: &dyn Glasses,
     lower: &[f64],
     upper: &[f64],
     count: usize,
     seed: u64,
 ) -> (Vec<Vector<D>>, GlassReport) {
     let lengths: Vec<f64> = (0..D).map(|k| upper[k] - lower[k]).collect();
-    let cache = cache_path(D, count, seed, &lengths);
-    let (unit, report) = read_cache::<D>(&cache, count).unwrap_or_else(|| {
-        let (points, report) = relax::<D>(&lengths, count, seed);
-        // a cache that cannot be written only costs a relaxation next time
-        let _ = io::write_atomic(&cache, &cache_bytes(&points, &report));
-        (points, report)
-    });
-    let points = unit
-        .into_iter()
+    let (coordinates, report) = glasses.glass(&lengths, count, seed);
+    let points = coordinates
+        .chunks_exact(D)
         .map(|p| {
-            let mut point = p;
+            let mut point = Vector::from_slice(p);
             for k in 0..D {
                 point[k] += lower[k];
             }
@@ -69,60 +82,6 @@ pub fn glass_in_box<const D: usize>(
         })
         .collect();
     (points, report)
-}
-
-/// The cache file of a glass: target/glass/, named by the relaxation code's
-/// fingerprint, its parameters and the glass's dimension, count, seed and box.
-pub fn cache_path(dim: usize, count: usize, seed: u64, lengths: &[f64]) -> PathBuf {
-    let sides: Vec<String> = lengths.iter().map(|l| l.to_string()).collect();
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("target")
-        .join("glass")
-        .join(format!(
-            "glass-{}-noise{NOISE_TARGET}-iter{MAX_ITERATIONS}-eta{ETA}-cap{STEP_CAP}\
-             -d{dim}-n{count}-seed{seed}-box{}.bin",
-            env!("BLASTSPH_GLASS_HASH"),
-            sides.join("x")
-        ))
-}
-
-/// A cache file: the points' coordinates, then the report's sweeps (u64),
-/// noise (f64) and converged flag (one byte), little-endian.
-fn cache_bytes<const D: usize>(points: &[Vector<D>], report: &GlassReport) -> Vec<u8> {
-    let mut bytes: Vec<u8> = points
-        .iter()
-        .flat_map(|p| p.0)
-        .flat_map(f64::to_le_bytes)
-        .collect();
-    bytes.extend((report.iterations as u64).to_le_bytes());
-    bytes.extend(report.noise.to_le_bytes());
-    bytes.push(u8::from(report.converged));
-    bytes
-}
-
-fn read_cache<const D: usize>(path: &Path, count: usize) -> Option<(Vec<Vector<D>>, GlassReport)> {
-    let bytes = std::fs::read(path).ok()?;
-    let coordinates = count * D * 8;
-    if bytes.len() != coordinates + 17 {
-        return None;
-    }
-    let word = |at: usize| -> [u8; 8] { bytes[at..at + 8].try_into().expect("8 bytes") };
-    let values: Vec<f64> = (0..count * D)
-        .map(|k| f64::from_le_bytes(word(8 * k)))
-        .collect();
-    let report = GlassReport {
-        iterations: usize::try_from(u64::from_le_bytes(word(coordinates))).ok()?,
-        noise: f64::from_le_bytes(word(coordinates + 8)),
-        converged: match bytes[coordinates + 16] {
-            0 => false,
-            1 => true,
-            _ => return None,
-        },
-    };
-    Some((
-        values.chunks_exact(D).map(Vector::from_slice).collect(),
-        report,
-    ))
 }
 
 /// splitmix64: a small, well-mixed generator, enough for initial positions.
@@ -138,7 +97,7 @@ fn splitmix64(state: &mut u64) -> u64 {
 /// periodic box [0, L): each sweep moves every particle against ∇C by a
 /// step ∝ h², capped at a fraction of the spacing, until the rms of C_i − 1
 /// is below [`NOISE_TARGET`] or after [`MAX_ITERATIONS`] sweeps. Points lie
-/// in [0, L). Uncached: [`glass_in_box`] is the cached form.
+/// in [0, L).
 pub fn relax<const D: usize>(
     lengths: &[f64],
     count: usize,

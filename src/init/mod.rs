@@ -11,7 +11,7 @@ use crate::materials::Materials;
 use crate::particles::Particles;
 use crate::scene::{Ambient, Arrangement, Blast, Scene};
 use crate::space::Vector;
-pub use glass::{glass_in_box, GlassReport};
+pub use glass::{glass_in_box, GlassReport, Glasses};
 
 /// Why the initial particles cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -45,7 +45,7 @@ pub struct Initial<const D: usize> {
 
 /// The scene's particles at t = 0 (densities are computed by the solver),
 /// each of its region's material, the index of the region each one belongs
-/// to, and how the glass relaxations ended.
+/// to, and how the glass relaxations ended; `glasses` gives the glasses.
 ///
 /// By default every box region gets particles of (nearly) the same mass
 /// m = M / N, on a lattice of spacing (m/ρ)^(1/D) fitted to the region's
@@ -57,6 +57,7 @@ pub struct Initial<const D: usize> {
 pub fn initial_particles<const D: usize>(
     scene: &Scene,
     materials: &Materials,
+    glasses: &dyn Glasses,
 ) -> Result<Initial<D>, InitError> {
     let boxes = || {
         scene
@@ -75,7 +76,13 @@ pub fn initial_particles<const D: usize>(
         let spacing = region
             .own_spacing(volume, D)
             .unwrap_or_else(|| (target_mass / region.rho).powf(1.0 / D as f64));
-        let points = lay_out::<D>(scene, &region.lower, &region.upper, spacing, r, &mut glass);
+        let layout = Layout {
+            scene,
+            glasses,
+            spacing,
+            region: r,
+        };
+        let points = layout.points::<D>(&region.lower, &region.upper, &mut glass);
         let mass = region.rho * volume / points.len() as f64;
         laid.extend(points.into_iter().map(|x| (x, mass, r)));
     }
@@ -94,7 +101,13 @@ pub fn initial_particles<const D: usize>(
             Some(spacing) => {
                 laid.retain(|(x, ..)| !inside(x));
                 let (lower, upper) = shape.bounds();
-                let mut points = lay_out::<D>(scene, &lower, &upper, spacing, r, &mut glass);
+                let layout = Layout {
+                    scene,
+                    glasses,
+                    spacing,
+                    region: r,
+                };
+                let mut points = layout.points::<D>(&lower, &upper, &mut glass);
                 points.retain(inside);
                 let mass = region.rho * shape.volume(D) / points.len() as f64;
                 laid.extend(points.into_iter().map(|x| (x, mass, r)));
@@ -139,25 +152,36 @@ pub fn initial_particles<const D: usize>(
     })
 }
 
-/// Points of about `spacing` in the box, in the scene's arrangement; a
-/// glass's report is kept under region `r`.
-fn lay_out<const D: usize>(
-    scene: &Scene,
-    lower: &[f64],
-    upper: &[f64],
+/// How one region's particles are laid out: the scene's arrangement at
+/// `spacing`, glasses from `glasses`.
+struct Layout<'a> {
+    scene: &'a Scene,
+    glasses: &'a dyn Glasses,
     spacing: f64,
-    r: usize,
-    glass: &mut Vec<(usize, GlassReport)>,
-) -> Vec<Vector<D>> {
-    match scene.particles.arrangement {
-        Arrangement::Lattice => lattice_in_box::<D>(lower, upper, spacing),
-        Arrangement::Hexagonal => hexagonal_in_box::<D>(lower, upper, spacing),
-        Arrangement::Glass => {
-            let volume: f64 = (0..D).map(|k| upper[k] - lower[k]).product();
-            let count = (volume / spacing.powi(D as i32)).round().max(1.0) as usize;
-            let (points, report) = glass_in_box::<D>(lower, upper, count, scene.particles.seed);
-            glass.push((r, report));
-            points
+    region: usize,
+}
+
+impl Layout<'_> {
+    /// Points of about the layout's spacing in the box; a glass's report is
+    /// kept under the layout's region.
+    fn points<const D: usize>(
+        &self,
+        lower: &[f64],
+        upper: &[f64],
+        glass: &mut Vec<(usize, GlassReport)>,
+    ) -> Vec<Vector<D>> {
+        let spacing = self.spacing;
+        match self.scene.particles.arrangement {
+            Arrangement::Lattice => lattice_in_box::<D>(lower, upper, spacing),
+            Arrangement::Hexagonal => hexagonal_in_box::<D>(lower, upper, spacing),
+            Arrangement::Glass => {
+                let volume: f64 = (0..D).map(|k| upper[k] - lower[k]).product();
+                let count = (volume / spacing.powi(D as i32)).round().max(1.0) as usize;
+                let seed = self.scene.particles.seed;
+                let (points, report) = glass_in_box::<D>(self.glasses, lower, upper, count, seed);
+                glass.push((self.region, report));
+                points
+            }
         }
     }
 }

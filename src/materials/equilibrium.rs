@@ -33,8 +33,12 @@
 //! long for this EOS. Ahead of the front the step is already the one of the
 //! burnt particles behind it, which set the minimum over the particles.
 
-use super::{EosOutput, Jwl, MaterialState};
+use super::{
+    Eos, EosOutput, EosSpec, EquationOfState, Jwl, MaterialState, Materials, Names,
+    REACTED_FRACTION,
+};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Newton (or bisection) steps before the equilibrium counts as not found.
 const MAX_ITERATIONS: u32 = 100;
@@ -58,13 +62,34 @@ pub struct Equilibrium {
     pub q: f64,
 }
 
-impl Equilibrium {
-    /// The first parameter that is out of range, as (key, reason).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+impl EosSpec for Equilibrium {
+    fn validate(&self) -> Result<(), (String, String)> {
         if !self.q.is_finite() {
             return Err(("q".into(), format!("must be finite (got {})", self.q)));
         }
         Ok(())
+    }
+
+    /// Both phases need a temperature: JWL with c_v.
+    fn build(&self, names: &Names) -> Result<Arc<dyn EquationOfState>, (String, String)> {
+        let phase = |field: &str, name: &str| -> Result<Jwl, (String, String)> {
+            match names.material(field, name)? {
+                (_, Eos::Jwl(jwl)) if jwl.cv.is_some() => Ok(*jwl),
+                (_, Eos::Jwl(_)) => Err((
+                    field.into(),
+                    format!("`{name}` has no cv: the p-T equilibrium needs its temperature"),
+                )),
+                _ => Err((
+                    field.into(),
+                    format!("`{name}` must be a JWL material with cv"),
+                )),
+            }
+        };
+        Ok(Arc::new(Mixture {
+            unreacted: phase("unreacted", &self.unreacted)?,
+            products: phase("products", &self.products)?,
+            q: self.q,
+        }))
     }
 }
 
@@ -169,11 +194,43 @@ impl Phase {
     }
 }
 
+// The inherent methods of the same names are the typed forms the tests
+// call; these are what a particle sees.
+impl EquationOfState for Mixture {
+    #[inline]
+    fn evaluate(&self, state: &MaterialState, _materials: &Materials) -> EosOutput {
+        Mixture::evaluate(self, state)
+    }
+
+    /// λ, in slot 0.
+    fn reads(&self) -> &'static [&'static str] {
+        &[REACTED_FRACTION]
+    }
+
+    fn temperature(&self, state: &MaterialState) -> Option<f64> {
+        Mixture::temperature(self, state)
+    }
+
+    /// The unreacted mixture's energy (λ = 0), q included.
+    fn energy_for_pressure(&self, rho: f64, p: f64) -> Option<f64> {
+        Some(self.unreacted.energy_for_pressure(rho, p) + self.q)
+    }
+
+    fn pressure_fault(&self, p: f64) -> &'static str {
+        if p.is_nan() {
+            NOT_CONVERGED
+        } else {
+            "negative or non-finite pressure"
+        }
+    }
+}
+
 impl Mixture {
-    /// p and c at (ρ, e, λ); no pressure (NaN) where no equilibrium is found.
+    /// p and c at (ρ, e, λ), λ in slot 0; no pressure (NaN) where no
+    /// equilibrium is found.
     #[inline]
     pub fn evaluate(&self, state: &MaterialState) -> EosOutput {
-        let lambda = state.reacted;
+        let lambda = state.extra[0];
         if lambda <= 0.0 {
             self.unreacted.evaluate(&MaterialState {
                 e: state.e - self.q,
@@ -195,9 +252,9 @@ impl Mixture {
         }
     }
 
-    /// The common temperature.
+    /// The common temperature, λ in slot 0.
     pub fn temperature(&self, state: &MaterialState) -> Option<f64> {
-        let lambda = state.reacted;
+        let lambda = state.extra[0];
         if lambda <= 0.0 {
             self.unreacted.temperature(state.rho, state.e - self.q)
         } else if lambda >= 1.0 {

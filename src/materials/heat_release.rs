@@ -4,8 +4,12 @@
 //! constant e, so the total energy (internal, chemical and kinetic) stays
 //! what the hydrodynamics conserves.
 
-use super::{EosOutput, IdealGas, MaterialState};
+use super::{
+    EosOutput, EosSpec, EquationOfState, IdealGas, MaterialState, Materials, Names,
+    REACTED_FRACTION,
+};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// A heat-releasing gas, `eos = { kind = "heat_release", gamma = ..., q = ... }`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,24 +29,36 @@ impl HeatRelease {
             cv: None,
         }
     }
+}
 
+impl EquationOfState for HeatRelease {
     /// p and c of the ideal gas at the thermal energy e + λq.
     #[inline]
-    pub fn evaluate(&self, state: &MaterialState) -> EosOutput {
+    fn evaluate(&self, state: &MaterialState, _materials: &Materials) -> EosOutput {
         let thermal = MaterialState {
-            e: state.e + state.reacted * self.q,
+            e: state.e + state.extra[0] * self.q,
             ..*state
         };
         self.gas().evaluate(&thermal)
     }
 
-    /// The energy of the unreacted gas (λ = 0) at pressure p.
-    pub fn energy_for_pressure(&self, rho: f64, p: f64) -> f64 {
-        self.gas().energy_for_pressure(rho, p)
+    /// λ, in slot 0.
+    fn reads(&self) -> &'static [&'static str] {
+        &[REACTED_FRACTION]
     }
 
-    /// The first parameter that is out of range, as (key, reason).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    /// The energy of the unreacted gas (λ = 0) at pressure p.
+    fn energy_for_pressure(&self, rho: f64, p: f64) -> Option<f64> {
+        Some(self.gas().energy_for_pressure(rho, p))
+    }
+}
+
+impl EosSpec for HeatRelease {
+    fn build(&self, _names: &Names) -> Result<Arc<dyn EquationOfState>, (String, String)> {
+        Ok(Arc::new(*self))
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
         self.gas().validate()?;
         if !(self.q >= 0.0 && self.q.is_finite()) {
             return Err((

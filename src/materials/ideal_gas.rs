@@ -1,8 +1,9 @@
 //! Ideal gas: p = (γ − 1) ρ e, and, given its specific heat at constant
 //! volume c_v, the temperature T = e / c_v.
 
-use super::{EosOutput, MaterialState};
+use super::{EosOutput, EosSpec, EquationOfState, MaterialState, Materials, Names};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// The largest γ accepted: real gases lie between 1 and 5/3.
 pub const MAX_GAMMA: f64 = 10.0;
@@ -29,18 +30,36 @@ impl IdealGas {
         }
     }
 
-    /// T = e / c_v, given c_v.
-    pub fn temperature(&self, state: &MaterialState) -> Option<f64> {
-        self.cv.map(|cv| state.e / cv)
-    }
-
     /// The specific internal energy that gives pressure `p` at density `rho`.
     pub fn energy_for_pressure(&self, rho: f64, p: f64) -> f64 {
         p / ((self.gamma - 1.0) * rho)
     }
+}
 
-    /// The first parameter that is out of range, as (key, reason).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+// The inherent methods of the same names (one argument fewer) are the
+// typed forms the exact solutions call; these are what a particle sees.
+impl EquationOfState for IdealGas {
+    #[inline]
+    fn evaluate(&self, state: &MaterialState, _materials: &Materials) -> EosOutput {
+        IdealGas::evaluate(self, state)
+    }
+
+    /// T = e / c_v, given c_v.
+    fn temperature(&self, state: &MaterialState) -> Option<f64> {
+        self.cv.map(|cv| state.e / cv)
+    }
+
+    fn energy_for_pressure(&self, rho: f64, p: f64) -> Option<f64> {
+        Some(IdealGas::energy_for_pressure(self, rho, p))
+    }
+}
+
+impl EosSpec for IdealGas {
+    fn build(&self, _names: &Names) -> Result<Arc<dyn EquationOfState>, (String, String)> {
+        Ok(Arc::new(*self))
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
         if !(self.gamma > 1.0 && self.gamma.is_finite()) {
             return Err((
                 "gamma".into(),

@@ -9,8 +9,9 @@
 //! unreacted explosive, with B < 0 (Menikoff, "JWL equation of state",
 //! LA-UR-15-29536: A > B > 0 for products, A > −B > 0 for reactants).
 
-use super::{EosOutput, MaterialState};
+use super::{EosOutput, EosSpec, EquationOfState, MaterialState, Materials, Names};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Jones–Wilkins–Lee parameters (`kind = "jwl"`) of the module's formula, in
 /// SI units as in `TNT`.
@@ -152,5 +153,32 @@ impl Jwl {
             }
         }
         Ok(())
+    }
+}
+
+// The inherent methods of the same names are the typed forms the exact
+// solutions call; these are what a particle sees.
+impl EquationOfState for Jwl {
+    #[inline]
+    fn evaluate(&self, state: &MaterialState, _materials: &Materials) -> EosOutput {
+        Jwl::evaluate(self, state)
+    }
+
+    fn temperature(&self, state: &MaterialState) -> Option<f64> {
+        Jwl::temperature(self, state.rho, state.e)
+    }
+
+    fn energy_for_pressure(&self, rho: f64, p: f64) -> Option<f64> {
+        Some(Jwl::energy_for_pressure(self, rho, p))
+    }
+}
+
+impl EosSpec for Jwl {
+    fn validate(&self) -> Result<(), (String, String)> {
+        Jwl::validate(self)
+    }
+
+    fn build(&self, _names: &Names) -> Result<Arc<dyn EquationOfState>, (String, String)> {
+        Ok(Arc::new(*self))
     }
 }

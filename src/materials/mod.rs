@@ -1,8 +1,17 @@
 //! Materials: every particle carries a material id, every material an
 //! equation of state, one file per EOS. A scene lists its `[[materials]]` by
-//! name and each region names its own. The EOS sees the particle's state
-//! beyond (ρ, e) where it needs it: the reacted fraction of a reacting
-//! material, which a reaction effect fills in.
+//! name and each region names its own.
+//!
+//! Every EOS is one file behind one contract: its table (`EosSpec`: the
+//! serde type of `eos = { kind = ... }`, its validation naming the key, and
+//! the EOS it builds, with the materials it names resolved) and the EOS a
+//! particle is evaluated with (`EquationOfState`: p and c, what it reads
+//! beyond (ρ, e) by name, its temperature where it has one). The
+//! `eos_registry!` line below lists them; adding an EOS is one file and one
+//! word there. What an EOS reads beyond (ρ, e), such as the reacted fraction
+//! or a composition's properties, it names in `reads`; the effect that
+//! advances the reaction fills those slots of the state, and drives only a
+//! material whose EOS reads what it provides.
 
 pub mod detonation;
 pub mod equilibrium;
@@ -21,32 +30,81 @@ pub use jwl::Jwl;
 pub use reacting::Reacting;
 pub use unreacted::Unreacted;
 
-use equilibrium::Mixture;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
-/// What an EOS is evaluated at.
+/// `eos_registry! { Kind, ... }` makes `Eos`, the scene's `eos = { kind =
+/// "..." }` table (one variant per EOS type, its kind the type's name in
+/// snake case), and the dispatch from a table to its `EosSpec`.
+macro_rules! eos_registry {
+    ($($kind:ident),* $(,)?) => {
+        /// A material's equation of state as a scene writes it (`kind = ...`).
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+        pub enum Eos {
+            $(
+                #[doc = concat!("The table of [`", stringify!($kind), "`].")]
+                $kind($kind),
+            )*
+        }
+
+        impl Eos {
+            /// What the table does: its validation and the EOS it builds.
+            pub fn spec(&self) -> &dyn EosSpec {
+                match self {
+                    $(Eos::$kind(table) => table,)*
+                }
+            }
+        }
+    };
+}
+
+// The registry: one word per EOS a scene can name.
+eos_registry! {
+    IdealGas,
+    Jwl,
+    Unreacted,
+    Reacting,
+    HeatRelease,
+    Equilibrium,
+    GasMixture,
+}
+
+/// The most quantities an EOS may read beyond (ρ, e).
+pub const MAX_READS: usize = 3;
+
+/// The name of the reacted fraction λ ∈ [0, 1] in an EOS's `reads`.
+pub const REACTED_FRACTION: &str = "reacted_fraction";
+
+/// What an EOS is evaluated at: ρ, e and what it reads beyond them, in the
+/// order its `reads` names them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialState {
     /// Density.
     pub rho: f64,
     /// Specific internal energy.
     pub e: f64,
-    /// Reacted fraction λ in [0, 1] (read by reacting materials only).
-    pub reacted: f64,
-    /// The composition's gas properties (read by gas mixtures only).
-    pub mixture: MixtureProperties,
+    /// The quantities the EOS reads beyond (ρ, e), slot k the k-th of its
+    /// `reads` (zero until an effect fills it in).
+    pub extra: [f64; MAX_READS],
 }
 
 impl MaterialState {
-    /// The state at density `rho` and specific internal energy `e`, unreacted
-    /// (λ = 0) and with default (zero) mixture properties.
+    /// The state at density `rho` and specific internal energy `e`, with
+    /// every further quantity zero (unreacted).
     pub fn new(rho: f64, e: f64) -> Self {
         Self {
             rho,
             e,
-            reacted: 0.0,
-            mixture: MixtureProperties::default(),
+            extra: [0.0; MAX_READS],
         }
+    }
+
+    /// The state at (ρ, e) with the first slots set to `extra`.
+    pub fn with(rho: f64, e: f64, extra: &[f64]) -> Self {
+        let mut state = Self::new(rho, e);
+        state.extra[..extra.len()].copy_from_slice(extra);
+        state
     }
 }
 
@@ -59,24 +117,91 @@ pub struct EosOutput {
     pub c: f64,
 }
 
-/// A material's equation of state as a scene writes it (`kind = ...`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Eos {
-    /// `kind = "ideal_gas"`: p = (γ − 1) ρ e.
-    IdealGas(IdealGas),
-    /// `kind = "jwl"`: Jones–Wilkins–Lee products (or an unreacted explosive's fit).
-    Jwl(Jwl),
-    /// `kind = "unreacted"`: solid explosive stiffened by its products' EOS.
-    Unreacted(Unreacted),
-    /// `kind = "reacting"`: unreacted explosive and products mixed by the reacted fraction.
-    Reacting(Reacting),
-    /// `kind = "heat_release"`: a polytropic gas that releases heat as it reacts.
-    HeatRelease(HeatRelease),
-    /// `kind = "equilibrium"`: unreacted and products phases in p-T equilibrium.
-    Equilibrium(Equilibrium),
-    /// `kind = "gas_mixture"`: an ideal-gas mixture of the kinetics' species.
-    GasMixture(GasMixture),
+/// An EOS's table, `eos = { kind = ... }`.
+pub trait EosSpec {
+    /// The first parameter out of range, as (key inside `eos`, reason).
+    fn validate(&self) -> Result<(), (String, String)> {
+        Ok(())
+    }
+
+    /// The EOS of the validated table; `names` resolves the materials the
+    /// table names, its errors keyed inside `eos`.
+    fn build(&self, names: &Names) -> Result<Arc<dyn EquationOfState>, (String, String)>;
+}
+
+/// An equation of state as a particle is evaluated with it.
+pub trait EquationOfState: std::fmt::Debug + Send + Sync {
+    /// p and c at `state`; `materials` evaluates the materials it names.
+    fn evaluate(&self, state: &MaterialState, materials: &Materials) -> EosOutput;
+
+    /// What it reads beyond (ρ, e), by name, in the order of the state's slots.
+    fn reads(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// The temperature at `state`, where the EOS defines one.
+    fn temperature(&self, _state: &MaterialState) -> Option<f64> {
+        None
+    }
+
+    /// The specific internal energy that gives pressure `p` at density
+    /// `rho` (unreacted, for an EOS that reads more), where a region may be
+    /// given by its pressure.
+    fn energy_for_pressure(&self, _rho: f64, _p: f64) -> Option<f64> {
+        None
+    }
+
+    /// Why a pressure `p` it gave is not physical (the audit's reason).
+    fn pressure_fault(&self, _p: f64) -> &'static str {
+        "negative or non-finite pressure"
+    }
+
+    /// The explosive of a material named `name` of this EOS: JWL products
+    /// and the unreacted state they detonate from, or why it has none.
+    fn explosive(&self, name: &str, _materials: &Materials) -> Result<Explosive, String> {
+        Err(format!(
+            "material `{name}` does not react (eos.kind = \"reacting\")"
+        ))
+    }
+}
+
+/// The materials an EOS table names, as it is built: the scene's list and
+/// the table's place in it.
+pub struct Names<'a> {
+    specs: &'a [MaterialSpec],
+    own: usize,
+}
+
+impl Names<'_> {
+    /// The id and table of the material the table names `name` in its
+    /// `field` (the error keyed `field`).
+    pub fn material(&self, field: &str, name: &str) -> Result<(usize, &Eos), (String, String)> {
+        match self.specs.iter().position(|s| s.name == name) {
+            Some(id) => Ok((id, &self.specs[id].eos)),
+            None => Err((field.into(), format!("no material named `{name}`"))),
+        }
+    }
+
+    /// The id and EOS of a material named in `field` that names no other
+    /// (one level of reference only: an ideal gas or JWL material).
+    pub fn standalone(
+        &self,
+        field: &str,
+        name: &str,
+    ) -> Result<(usize, Arc<dyn EquationOfState>), (String, String)> {
+        let (id, eos) = self.material(field, name)?;
+        let alone = Names {
+            specs: &[],
+            own: id,
+        };
+        match eos.spec().build(&alone) {
+            Ok(built) if id != self.own => Ok((id, built)),
+            _ => Err((
+                field.into(),
+                format!("`{name}` must be an ideal gas or JWL material"),
+            )),
+        }
+    }
 }
 
 /// One entry of a scene's `[[materials]]`.
@@ -90,30 +215,17 @@ pub struct MaterialSpec {
 }
 
 /// The materials of a run, with the names they refer to each other by resolved.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Materials {
     specs: Vec<MaterialSpec>,
-    models: Vec<Model>,
+    models: Vec<Arc<dyn EquationOfState>>,
 }
 
-/// An EOS a particle is evaluated with: a gas or JWL directly, the others
-/// through the materials they name (by index).
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Model {
-    IdealGas(IdealGas),
-    Jwl(Jwl),
-    Unreacted {
-        products: usize,
-        /// The products' pressure at the explosive's initial state.
-        initial_pressure: f64,
-    },
-    Reacting {
-        unreacted: usize,
-        products: usize,
-    },
-    HeatRelease(HeatRelease),
-    Equilibrium(Mixture),
-    GasMixture(GasMixture),
+/// Materials are equal when their tables are: the EOS are built from them.
+impl PartialEq for Materials {
+    fn eq(&self, other: &Self) -> bool {
+        self.specs == other.specs
+    }
 }
 
 /// The explosive of a reacting material: its JWL products and the
@@ -144,104 +256,30 @@ impl Materials {
                 return Err((key(k, "name"), format!("`{}` is named twice", spec.name)));
             }
         }
-        // The material an EOS names in its `field`, and that field's key.
-        let named =
-            |k: usize, field: &str, name: &str| -> Result<(usize, String), (String, String)> {
-                let key = key(k, &format!("eos.{field}"));
-                match specs.iter().position(|s| s.name == name) {
-                    Some(id) => Ok((id, key)),
-                    None => Err((key, format!("no material named `{name}`"))),
-                }
-            };
-        // A name must refer to a gas or JWL: one level of reference only.
-        let simple =
-            |k: usize, field: &str, name: &str| -> Result<(usize, Model), (String, String)> {
-                let (id, key) = named(k, field, name)?;
-                match specs[id].eos {
-                    Eos::IdealGas(gas) => Ok((id, Model::IdealGas(gas))),
-                    Eos::Jwl(jwl) => Ok((id, Model::Jwl(jwl))),
-                    _ => Err((
-                        key,
-                        format!("`{name}` must be an ideal gas or JWL material"),
-                    )),
-                }
-            };
-        let mut models = Vec::with_capacity(specs.len());
-        for (k, spec) in specs.iter().enumerate() {
-            let in_eos =
-                |(field, reason): (String, String)| (key(k, &format!("eos.{field}")), reason);
-            let model = match &spec.eos {
-                Eos::IdealGas(gas) => {
-                    gas.validate().map_err(in_eos)?;
-                    Model::IdealGas(*gas)
-                }
-                Eos::Jwl(jwl) => {
-                    jwl.validate().map_err(in_eos)?;
-                    Model::Jwl(*jwl)
-                }
-                Eos::HeatRelease(gas) => {
-                    gas.validate().map_err(in_eos)?;
-                    Model::HeatRelease(*gas)
-                }
-                Eos::GasMixture(gas) => Model::GasMixture(*gas),
-                Eos::Unreacted(unreacted) => {
-                    unreacted.validate().map_err(in_eos)?;
-                    let (products, model) = simple(k, "products", &unreacted.products)?;
-                    let initial = MaterialState::new(unreacted.rho0, unreacted.e0);
-                    Model::Unreacted {
-                        products,
-                        initial_pressure: model.evaluate_simple(&initial).p,
-                    }
-                }
-                Eos::Reacting(reacting) => {
-                    let (products, _) = simple(k, "products", &reacting.products)?;
-                    let unreacted = specs
-                        .iter()
-                        .position(|s| s.name == reacting.unreacted)
-                        .filter(|&id| !matches!(specs[id].eos, Eos::Reacting(_)))
-                        .ok_or_else(|| {
-                            (
-                                key(k, "eos.unreacted"),
-                                format!(
-                                    "no material named `{}` that is not itself reacting",
-                                    reacting.unreacted
-                                ),
-                            )
-                        })?;
-                    Model::Reacting {
-                        unreacted,
-                        products,
-                    }
-                }
-                Eos::Equilibrium(mixture) => {
-                    mixture.validate().map_err(in_eos)?;
-                    // both phases need a temperature: JWL with c_v
-                    let phase = |field: &str, name: &str| -> Result<Jwl, (String, String)> {
-                        let (id, key) = named(k, field, name)?;
-                        match specs[id].eos {
-                            Eos::Jwl(jwl) if jwl.cv.is_some() => Ok(jwl),
-                            Eos::Jwl(_) => Err((
-                                key,
-                                format!(
-                                    "`{name}` has no cv: the p-T equilibrium needs its temperature"
-                                ),
-                            )),
-                            _ => Err((key, format!("`{name}` must be a JWL material with cv"))),
-                        }
-                    };
-                    Model::Equilibrium(Mixture {
-                        unreacted: phase("unreacted", &mixture.unreacted)?,
-                        products: phase("products", &mixture.products)?,
-                        q: mixture.q,
-                    })
-                }
-            };
-            models.push(model);
-        }
+        let models = specs
+            .iter()
+            .enumerate()
+            .map(|(k, spec)| {
+                let in_eos =
+                    |(field, reason): (String, String)| (key(k, &format!("eos.{field}")), reason);
+                let table = spec.eos.spec();
+                table.validate().map_err(in_eos)?;
+                table.build(&Names { specs, own: k }).map_err(in_eos)
+            })
+            .collect::<Result<_, _>>()?;
         Ok(Self {
             specs: specs.to_vec(),
             models,
         })
+    }
+
+    /// No materials: what a standalone EOS (one that names no other) is
+    /// evaluated with.
+    fn empty() -> Self {
+        Self {
+            specs: Vec::new(),
+            models: Vec::new(),
+        }
     }
 
     /// The number of materials (their ids are `0..len`).
@@ -264,167 +302,47 @@ impl Materials {
         &self.specs[id].name
     }
 
-    /// The EOS of material `id` as its spec gives it.
+    /// The EOS of material `id` as its table gives it.
     pub fn eos(&self, id: usize) -> &Eos {
         &self.specs[id].eos
     }
 
-    /// Whether material `id` needs a reacted fraction.
+    /// What material `id`'s EOS reads beyond (ρ, e), by name.
+    pub fn reads(&self, id: usize) -> &'static [&'static str] {
+        self.models[id].reads()
+    }
+
+    /// Whether material `id` reads something an effect must advance (a
+    /// reacted fraction, a composition).
     pub fn reacts(&self, id: usize) -> bool {
-        matches!(
-            self.models[id],
-            Model::Reacting { .. }
-                | Model::HeatRelease(_)
-                | Model::GasMixture(_)
-                | Model::Equilibrium(_)
-        )
+        !self.reads(id).is_empty()
     }
 
-    /// The resolved phases of an equilibrium mixture.
-    pub fn equilibrium(&self, id: usize) -> Option<Mixture> {
-        match self.models[id] {
-            Model::Equilibrium(mixture) => Some(mixture),
-            _ => None,
-        }
-    }
-
-    /// Why the pressure `p` that material `id` gave is not physical: the
-    /// audit's reason, which for a mixture without a pressure (NaN) is its
-    /// equilibrium that did not converge.
+    /// Why the pressure `p` that material `id` gave is not physical.
     pub fn pressure_fault(&self, id: usize, p: f64) -> &'static str {
-        match self.models[id] {
-            Model::Equilibrium(_) if p.is_nan() => equilibrium::NOT_CONVERGED,
-            _ => "negative or non-finite pressure",
-        }
-    }
-
-    /// The gas of a heat-releasing material.
-    pub fn heat_release(&self, id: usize) -> Option<HeatRelease> {
-        match self.models[id] {
-            Model::HeatRelease(gas) => Some(gas),
-            _ => None,
-        }
-    }
-
-    /// The adiabatic index of an ideal-gas material.
-    pub fn gamma(&self, id: usize) -> Option<f64> {
-        match self.models[id] {
-            Model::IdealGas(gas) => Some(gas.gamma),
-            _ => None,
-        }
+        self.models[id].pressure_fault(p)
     }
 
     /// The explosive of a reacting material whose products are JWL and whose
     /// unreacted phase is an unreacted explosive.
     pub fn explosive(&self, id: usize) -> Result<Explosive, String> {
-        let name = self.name(id);
-        let Model::Reacting {
-            unreacted,
-            products,
-        } = self.models[id]
-        else {
-            return Err(format!(
-                "material `{name}` does not react (eos.kind = \"reacting\")"
-            ));
-        };
-        let Model::Jwl(products) = self.models[products] else {
-            return Err(format!("the products of `{name}` must be JWL"));
-        };
-        let Eos::Unreacted(initial) = self.eos(unreacted) else {
-            return Err(format!(
-                "the unreacted phase of `{name}` must be an unreacted explosive (eos.kind = \"unreacted\")"
-            ));
-        };
-        // V = ρ₀/ρ of the JWL and the CJ state both start from the unreacted density
-        if initial.rho0 != products.rho0 {
-            return Err(format!(
-                "the unreacted density of `{name}` ({}) differs from its products' JWL rho0 ({})",
-                initial.rho0, products.rho0
-            ));
-        }
-        Ok(Explosive {
-            products,
-            rho0: initial.rho0,
-            e0: initial.e0,
-        })
+        self.models[id].explosive(self.name(id), self)
     }
 
     /// The specific internal energy that gives pressure `p` at density `rho`,
-    /// for a gas, a JWL material, or (unreacted) a heat-releasing gas or an
-    /// equilibrium mixture.
+    /// where material `id`'s EOS defines it.
     pub fn energy_for_pressure(&self, id: usize, rho: f64, p: f64) -> Option<f64> {
-        match self.models[id] {
-            Model::IdealGas(gas) => Some(gas.energy_for_pressure(rho, p)),
-            Model::Jwl(jwl) => Some(jwl.energy_for_pressure(rho, p)),
-            Model::HeatRelease(gas) => Some(gas.energy_for_pressure(rho, p)),
-            Model::Equilibrium(mixture) => {
-                Some(mixture.unreacted.energy_for_pressure(rho, p) + mixture.q)
-            }
-            _ => None,
-        }
+        self.models[id].energy_for_pressure(rho, p)
     }
 
     /// The temperature of material `id` at `state`, where its EOS defines one.
     pub fn temperature(&self, id: usize, state: &MaterialState) -> Option<f64> {
-        match self.models[id] {
-            Model::IdealGas(gas) => gas.temperature(state),
-            Model::Jwl(jwl) => jwl.temperature(state.rho, state.e),
-            Model::Equilibrium(mixture) => mixture.temperature(state),
-            Model::GasMixture(gas) => Some(gas.temperature(state)),
-            _ => None,
-        }
+        self.models[id].temperature(state)
     }
 
     /// p and c of material `id` at `state`.
     #[inline]
     pub fn evaluate(&self, id: usize, state: &MaterialState) -> EosOutput {
-        match self.models[id] {
-            Model::IdealGas(gas) => gas.evaluate(state),
-            Model::Jwl(jwl) => jwl.evaluate(state),
-            Model::HeatRelease(gas) => gas.evaluate(state),
-            Model::Equilibrium(mixture) => mixture.evaluate(state),
-            Model::GasMixture(gas) => gas.evaluate(state),
-            Model::Unreacted {
-                products,
-                initial_pressure,
-            } => {
-                let products = self.models[products].evaluate_simple(state);
-                EosOutput {
-                    p: Unreacted::pressure(products.p, initial_pressure),
-                    c: products.c,
-                }
-            }
-            Model::Reacting {
-                unreacted,
-                products,
-            } => {
-                let out = self.models[products].evaluate_simple(state);
-                let p_unreacted = match self.models[unreacted] {
-                    // the usual case: the unreacted phase is stiffened by these
-                    // very products, so their EOS is evaluated once
-                    Model::Unreacted {
-                        products: stiffness,
-                        initial_pressure,
-                    } if stiffness == products => Unreacted::pressure(out.p, initial_pressure),
-                    _ => self.evaluate(unreacted, state).p,
-                };
-                EosOutput {
-                    p: Reacting::pressure(state.reacted, out.p, p_unreacted),
-                    c: out.c,
-                }
-            }
-        }
-    }
-}
-
-impl Model {
-    /// A gas or JWL (validated: materials refer to no other kind).
-    #[inline]
-    fn evaluate_simple(&self, state: &MaterialState) -> EosOutput {
-        match self {
-            Model::IdealGas(gas) => gas.evaluate(state),
-            Model::Jwl(jwl) => jwl.evaluate(state),
-            _ => unreachable!("validated: a referenced material is a gas or JWL"),
-        }
+        self.models[id].evaluate(state, self)
     }
 }

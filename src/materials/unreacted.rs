@@ -6,7 +6,9 @@
 //! Without it the front of a programmed burn pushes on explosive that has no
 //! stiffness, and the compressed particles light late with a pressure spike.
 
+use super::{EosOutput, EosSpec, EquationOfState, MaterialState, Materials, Names};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// An unreacted explosive,
 /// `eos = { kind = "unreacted", products = "...", rho0 = ..., e0 = ... }`.
@@ -29,8 +31,45 @@ impl Unreacted {
         (products - initial).max(0.0)
     }
 
-    /// The first parameter that is out of range, as (key, reason).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    /// The id of the material whose EOS stiffens it, and that EOS's
+    /// pressure at the explosive's initial state (ρ₀, e₀).
+    pub fn stiffness(&self, names: &Names) -> Result<(usize, f64), (String, String)> {
+        let (products, eos) = names.standalone("products", &self.products)?;
+        let initial = MaterialState::new(self.rho0, self.e0);
+        // a standalone EOS names no material: it evaluates without the list
+        let none = Materials::empty();
+        Ok((products, eos.evaluate(&initial, &none).p))
+    }
+}
+
+/// The unreacted explosive with its products resolved.
+#[derive(Clone, Copy, Debug)]
+struct Stiffened {
+    products: usize,
+    /// The products' pressure at the explosive's initial state.
+    initial_pressure: f64,
+}
+
+impl EquationOfState for Stiffened {
+    fn evaluate(&self, state: &MaterialState, materials: &Materials) -> EosOutput {
+        let products = materials.evaluate(self.products, state);
+        EosOutput {
+            p: Unreacted::pressure(products.p, self.initial_pressure),
+            c: products.c,
+        }
+    }
+}
+
+impl EosSpec for Unreacted {
+    fn build(&self, names: &Names) -> Result<Arc<dyn EquationOfState>, (String, String)> {
+        let (products, initial_pressure) = self.stiffness(names)?;
+        Ok(Arc::new(Stiffened {
+            products,
+            initial_pressure,
+        }))
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
         if !(self.rho0 > 0.0 && self.rho0.is_finite()) {
             return Err((
                 "rho0".into(),

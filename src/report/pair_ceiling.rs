@@ -342,11 +342,11 @@ fn cubic_derivative(r: f64, h: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::init::glass_in_box;
+    use crate::init::glass;
 
     #[test]
     fn both_loops_compute_the_same_rates() {
-        let (points, _) = glass_in_box::<2>(&[0.0, 0.0], &[1.0, 1.0], 1000, 1);
+        let (points, _) = glass::relax::<2>(&[1.0, 1.0], 1000, 1);
         let problem = PairProblem::new(&points);
         let per_particle = problem.pairs() as f64 / problem.len() as f64;
         assert!(

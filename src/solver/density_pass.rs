@@ -5,7 +5,7 @@
 use super::time_bins::evaluates;
 use super::{Breakdown, ForceTerms, Solver, H_GROWTH, MAX_REBUILDS};
 use crate::density::{density_sums, DensityState};
-use crate::effects::{Effect, Fault};
+use crate::effects::{Effect, Fault, Smoothing};
 use crate::kernel::SUPPORT;
 use crate::particles::{Particles, CHUNK};
 use rayon::prelude::*;
@@ -88,21 +88,23 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     } else {
                         *h
                     };
-                    let solution = effects
-                        .solve_smoothing::<D>(m[i], config.eta, carried, &mut sums)
-                        .unwrap_or_else(|| {
-                            let (rho, _) = sums(*h);
-                            let state = DensityState {
-                                h: *h,
-                                rho,
-                                omega: 1.0,
-                            };
-                            Some((state, 0))
-                        });
+                    let solution =
+                        match effects.solve_smoothing::<D>(m[i], config.eta, carried, &mut sums) {
+                            Smoothing::Fixed => {
+                                let (rho, _) = sums(*h);
+                                let state = DensityState {
+                                    h: *h,
+                                    rho,
+                                    omega: 1.0,
+                                };
+                                Smoothing::Solved(state, 0)
+                            }
+                            solved => solved,
+                        };
                     *outgrown = tried;
                     match solution {
                         _ if tried > 0.0 => DensityStatus::OUTGROWN,
-                        Some((state, iterations)) => {
+                        Smoothing::Solved(state, iterations) => {
                             (*h, *rho, *omega) = (state.h, state.rho, state.omega);
                             let eos;
                             (eos, *terms) =
@@ -117,7 +119,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                                 ..DensityStatus::default()
                             }
                         }
-                        None => DensityStatus {
+                        Smoothing::Unsettled | Smoothing::Fixed => DensityStatus {
                             unsettled: Some(i),
                             ..DensityStatus::default()
                         },

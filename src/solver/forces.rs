@@ -92,7 +92,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         dedt += p.m[j] * force.heat * w;
                         compression += p.m[j] * f_i * w;
                     }
-                    (*a_i, *dedt_i, *signal_i) = (a, dedt + effects.heating(i, p, sum), signal);
+                    (*a_i, *dedt_i, *signal_i) =
+                        (a, dedt + effects.pair_heating(i, p, sum), signal);
                     *wall_i = wall;
                     // dρ_i/dt = (1/Ω_i) Σ_j m_j v_ij·∇W_ij(h_i)
                     *density_rate_i = compression / p.omega[i];

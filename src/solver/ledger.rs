@@ -1,7 +1,8 @@
 //! What a run passed through beside its state: the lowest density and
-//! energy any particle reached, and the impulse and angular impulse the
-//! wall mirrors gave the real particles, so that conservation can be
-//! checked net of what the walls did.
+//! energy any particle reached, the impulse and angular impulse the wall
+//! mirrors gave the real particles, and the energy and impulse the
+//! external sources added (`sources`), so that conservation can be checked
+//! net of what the walls and the sources did.
 
 use super::Solver;
 use crate::effects::Effect;
@@ -28,6 +29,10 @@ pub struct Ledger<const D: usize> {
     pub wall_impulse: Vector<D>,
     /// ∫ τ_wall dt about the domain's centre (zero in 1D).
     pub wall_angular_impulse: [f64; 3],
+    /// The energy the external sources added.
+    pub source_energy: f64,
+    /// The momentum the external sources added.
+    pub source_impulse: Vector<D>,
 }
 
 impl<const D: usize> Default for Ledger<D> {
@@ -37,6 +42,8 @@ impl<const D: usize> Default for Ledger<D> {
             min_e: f64::INFINITY,
             wall_impulse: Vector::zero(),
             wall_angular_impulse: [0.0; 3],
+            source_energy: 0.0,
+            source_impulse: Vector::zero(),
         }
     }
 }

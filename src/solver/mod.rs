@@ -14,6 +14,7 @@ mod density_pass;
 mod energy_control;
 mod forces;
 mod ledger;
+mod sources;
 mod time_bins;
 
 pub use audit::Breakdown;
@@ -21,7 +22,7 @@ pub use ledger::Ledger;
 
 use crate::density::DensityState;
 use crate::domain::Domain;
-use crate::effects::{Effect, Evaluation, Fault, Registered};
+use crate::effects::{Effect, Evaluation, Fault, Registered, Source};
 use crate::kernel::{Kernel, KernelAt};
 use crate::materials::{EosOutput, MaterialState, Materials};
 use crate::neighbor_list::NeighborList;
@@ -232,6 +233,9 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     pair_sums: Vec<E::PairSum>,
     /// Per particle, the acceleration the wall mirrors gave it (force pass).
     wall_acceleration: Vec<Vector<D>>,
+    /// Per particle, what the external sources gave it at its latest
+    /// evaluation (empty without sources).
+    sources: Vec<Source<D>>,
     /// The walls' push at the latest rate evaluation.
     wall_push_now: ledger::WallPush<D>,
     ledger: Ledger<D>,
@@ -273,6 +277,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             bins: None,
             pair_sums: Vec::new(),
             wall_acceleration: Vec::new(),
+            sources: Vec::new(),
             wall_push_now: Default::default(),
             ledger: Ledger::default(),
             energy_control,
@@ -433,6 +438,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     fn step(&mut self, dt: f64) -> Result<(), Breakdown> {
         let started = Instant::now();
         let domain = self.config.domain;
+        self.book_source_kicks(|solver, i| {
+            let p = &solver.particles;
+            Some(sources::Kick {
+                length: 0.5 * dt,
+                before: p.v[i],
+                after: p.v[i] + p.a[i] * (0.5 * dt),
+            })
+        });
         let p = &mut self.particles;
         self.v_half.resize(p.len(), Vector::zero());
         self.e_half.resize(p.len(), 0.0);
@@ -466,6 +479,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         close_steps(&mut self.particles, &self.v_half, &self.e_half, |_| {
             Some(dt)
         });
+        self.book_source_kicks(|solver, i| {
+            Some(sources::Kick {
+                length: 0.5 * dt,
+                before: solver.v_half[i],
+                after: solver.particles.v[i],
+            })
+        });
         self.time += dt;
         self.steps += 1;
         self.particle_steps += self.particles.len() as u64;
@@ -473,7 +493,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let energy = self
             .energy_control
             .as_ref()
-            .map(|_| self.particles.total_energy(self.particles.len()));
+            .map(|_| self.particles.total_energy(self.particles.len()) - self.ledger.source_energy);
         self.timings.integration += started.elapsed().as_secs_f64();
         (self.dt_next, self.dt_limiting) = self.audit()?;
         if let (Some(control), Some(energy)) = (&mut self.energy_control, energy) {
@@ -495,6 +515,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             Pass::Density => self.solve_densities(n, &[], None),
             Pass::Forces => {
                 self.compute_forces(n, &[]);
+                self.add_sources(self.time, n);
                 Ok(())
             }
         }
@@ -565,6 +586,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
         let started = Instant::now();
         self.compute_forces(n, mirror_sources);
+        self.add_sources(t, n);
         self.rates_time = Some(t);
         self.wall_push_now = if mirror_sources.is_empty() {
             Default::default()
@@ -645,7 +667,6 @@ impl<const D: usize> ForceTerms<D> {
 mod tests {
     use super::*;
     use crate::domain::Boundary;
-    use crate::effects::smoothing::AdaptiveSmoothingSpec;
     use crate::effects::{Context, EffectsSpec};
     use crate::kernel::KernelKind;
     use crate::materials::{Eos, IdealGas, MaterialSpec};
@@ -662,14 +683,13 @@ mod tests {
             }),
         }])
         .unwrap();
-        let effects = EffectsSpec {
-            adaptive_h: Some(AdaptiveSmoothingSpec { tolerance: 1e-8 }),
-            ..EffectsSpec::default()
-        }
-        .build(&Context {
-            dim: 1,
-            materials: &materials,
-        });
+        // the solver names no effect: the set comes from a scene's table
+        let effects = toml::from_str::<EffectsSpec>("adaptive_h = { tolerance = 1e-8 }")
+            .expect("an effects table")
+            .build(&Context {
+                dim: 1,
+                materials: &materials,
+            });
         let config = SolverConfig {
             domain: Domain {
                 lower: Vector([0.0]),

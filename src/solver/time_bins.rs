@@ -23,6 +23,7 @@
 //! the steps do not depend on the thread count.
 
 use super::forces::interacting;
+use super::sources::Kick;
 use super::{close_steps, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
 use crate::effects::{Effect, Fault};
@@ -202,7 +203,16 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 (bins.begin[i], bins.end[i], bins.level[i]) = (now, now + ticks(level), level);
             }
         }
-        let bins = &*bins;
+        self.book_source_kicks(|solver, i| {
+            let (bins, p) = (solver.bins.as_ref()?, &solver.particles);
+            let half = 0.5 * bins.step_of(i).0;
+            bins.active[i].then(|| Kick {
+                length: half,
+                before: p.v[i],
+                after: p.v[i] + p.a[i] * half,
+            })
+        });
+        let bins = self.bins.as_ref().expect("individual steps have bins");
         let p = &mut self.particles;
         (
             &p.v,
@@ -296,6 +306,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 (*evaluated_at, *rho_evaluated, *h_evaluated) = (t_next, *rho, *h);
             });
         bins.now = next;
+        self.book_source_kicks(|solver, i| {
+            let bins = solver.bins.as_ref()?;
+            bins.active[i].then(|| Kick {
+                length: 0.5 * bins.step_of(i).0,
+                before: solver.v_half[i],
+                after: solver.particles.v[i],
+            })
+        });
         self.time = t_next;
         self.steps += 1;
         self.particle_steps += evaluated;
@@ -318,14 +336,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let bins = self.bins.as_mut().expect("individual steps have bins");
         let list = self.neighbors.as_ref().expect("built at the evaluation");
         let p = &self.particles;
-        let domain = &self.config.domain;
+        let domain = self.config.domain;
         (0..p.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .filter(|&i| bins.active[i])
             .for_each(|i| {
                 let least = bins.level[i].saturating_sub(LEVEL_GAP);
-                for (j, _, _) in interacting(list, &p.x, &p.h, domain, i) {
+                for (j, _, _) in interacting(list, &p.x, &p.h, &domain, i) {
                     bins.required[j].fetch_max(least, Ordering::Relaxed);
                 }
             });
@@ -343,6 +361,22 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 (end < bins.end[j]).then_some((end, required))
             })
             .collect();
+        // the correction is a kick of its own length
+        let correction = |bins: &TimeBins, j: usize, end: u64| {
+            let (length, _) = bins.step_of(j);
+            0.5 * (bins.time_at(end) - bins.time_at(bins.begin[j]) - length)
+        };
+        self.book_source_kicks(|solver, j| {
+            let ((end, _), bins) = (cut[j]?, solver.bins.as_ref()?);
+            let length = correction(bins, j, end);
+            let before = solver.v_half[j];
+            Some(Kick {
+                length,
+                before,
+                after: before + solver.particles.a[j] * length,
+            })
+        });
+        let bins = self.bins.as_mut().expect("individual steps have bins");
         let p = &mut self.particles;
         (
             &mut p.x,
@@ -357,9 +391,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .with_min_len(CHUNK)
             .for_each(|(j, (x, a, dedt, v_half, e_half, cut))| {
                 if let Some((end, _)) = cut {
-                    let (length, _) = bins.step_of(j);
                     let begin = bins.time_at(bins.begin[j]);
-                    let correction = 0.5 * (bins.time_at(*end) - begin - length);
+                    let correction = correction(bins, j, *end);
                     let kick = *a * correction;
                     *v_half += kick;
                     *e_half += *dedt * correction;

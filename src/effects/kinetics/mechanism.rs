@@ -257,20 +257,15 @@ pub enum MechanismSource {
 }
 
 impl Mechanism {
-    /// Reads and validates the mechanism file at `path`.
-    pub fn load(path: &Path) -> Result<Self, FileError> {
+    /// Parses and validates the text of the mechanism file at `path` (which
+    /// names it in errors).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, FileError> {
         let fail = |key: String, reason: String| FileError {
             file: path.to_path_buf(),
             key,
             reason,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            fail(
-                String::new(),
-                format!("cannot read the mechanism file: {e}"),
-            )
-        })?;
-        let mechanism: Mechanism = serde_path_to_error::deserialize(toml::Deserializer::new(&text))
+        let mechanism: Mechanism = serde_path_to_error::deserialize(toml::Deserializer::new(text))
             .map_err(|e| {
                 let key = e.path().to_string();
                 let reason = e.into_inner().to_string().trim_end().to_string();

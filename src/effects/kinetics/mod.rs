@@ -22,8 +22,10 @@ pub mod mass_action;
 pub mod mechanism;
 pub mod one_step;
 
-use super::{reacting_material, Context, Effect, EffectSpec, Evaluation, Fault, FileError};
-use crate::materials::{Eos, Explosive, MaterialState, Materials};
+use super::{
+    reacting_material, Context, Effect, EffectSpec, Evaluation, Fault, FileError, ReadFile,
+};
+use crate::materials::{Explosive, MaterialState, Materials, MixtureProperties, REACTED_FRACTION};
 use crate::particles::{Particles, CHUNK};
 use integrator::{integrate, Substeps};
 use mass_action::{MassAction, MassActionReactor};
@@ -31,7 +33,6 @@ use mechanism::{Mechanism, MechanismSource, RateLaw};
 use one_step::OneStep;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// `[effects.kinetics]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -95,18 +96,19 @@ impl KineticsSpec {
     }
 
     fn material(&self, context: &Context) -> Result<usize, (String, String)> {
-        reacting_material(self.material.as_deref(), context, "mixture", |eos| {
-            mixture_kind(eos).is_some()
+        reacting_material(self.material.as_deref(), context, "mixture", |id| {
+            mixture_kind(context.materials, id).is_some()
         })
     }
 }
 
-/// Which laws a material's EOS can react by: `Some(true)` for the one-step
-/// laws (an EOS of λ), `Some(false)` for mass action (a gas mixture).
-fn mixture_kind(eos: &Eos) -> Option<bool> {
-    match eos {
-        Eos::HeatRelease(_) | Eos::Reacting(_) | Eos::Equilibrium(_) => Some(true),
-        Eos::GasMixture(_) => Some(false),
+/// Which laws a material can react by, from what its EOS reads:
+/// `Some(true)` for the one-step laws (an EOS of λ alone), `Some(false)` for
+/// mass action (an EOS of a gas mixture's properties).
+fn mixture_kind(materials: &Materials, id: usize) -> Option<bool> {
+    match materials.reads(id) {
+        [REACTED_FRACTION] => Some(true),
+        reads if reads == MixtureProperties::NAMES => Some(false),
         _ => None,
     }
 }
@@ -114,10 +116,13 @@ fn mixture_kind(eos: &Eos) -> Option<bool> {
 impl EffectSpec for KineticsSpec {
     type Effect = Kinetics;
 
-    fn load_files(&mut self, folder: &Path) -> Result<(), FileError> {
+    fn load_files(&mut self, read: &ReadFile) -> Result<(), FileError> {
         if let MechanismSource::File(path) = &self.mechanism {
-            let path = folder.join(path);
-            let mechanism = Mechanism::load(&path)?;
+            let (path, text) = read(path).map_err(|e| FileError {
+                reason: format!("cannot read the mechanism file: {}", e.reason),
+                ..e
+            })?;
+            let mechanism = Mechanism::parse(&text, &path)?;
             self.mechanism = MechanismSource::Inline(mechanism);
         }
         Ok(())
@@ -139,10 +144,10 @@ impl EffectSpec for KineticsSpec {
         let id = self.material(context)?;
         let name = context.materials.name(id);
         let one_step = mechanism.one_step().is_some();
-        match mixture_kind(context.materials.eos(id)) {
+        match mixture_kind(context.materials, id) {
             None => Err((
                 "material".into(),
-                format!("`{name}` has no mixture EOS (eos.kind = \"heat_release\", \"reacting\", \"equilibrium\" or \"gas_mixture\")"),
+                format!("`{name}` has no mixture EOS: one that reads a reacted fraction or a gas mixture's composition (eos.kind = \"heat_release\", \"reacting\", \"equilibrium\" or \"gas_mixture\")"),
             )),
             Some(true) if !one_step => Err((
                 "material".into(),
@@ -244,8 +249,12 @@ impl Kinetics {
     #[inline]
     fn read_composition(&self, y: &[f64], state: &mut MaterialState) {
         match &self.law {
-            Law::OneStep { product, .. } => state.reacted = y[*product],
-            Law::MassAction(mechanism) => state.mixture = mechanism.mixture(y),
+            // the material reads λ alone, or the mixture's properties in their order
+            Law::OneStep { product, .. } => state.extra[0] = y[*product],
+            Law::MassAction(mechanism) => {
+                let values = mechanism.mixture(y).values();
+                state.extra[..values.len()].copy_from_slice(&values);
+            }
         }
     }
 

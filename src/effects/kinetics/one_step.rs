@@ -39,10 +39,8 @@ impl OneStep<'_> {
     /// dλ/dt at reacted fraction λ.
     #[inline]
     pub fn rate(&self, lambda: f64) -> f64 {
-        let state = MaterialState {
-            reacted: lambda,
-            ..MaterialState::new(self.rho, self.e)
-        };
+        // the material reads λ alone (checked when the kinetics is validated)
+        let state = MaterialState::with(self.rho, self.e, &[lambda]);
         let p = self.materials.evaluate(self.material, &state).p;
         let left = (1.0 - lambda).max(0.0);
         match self.law {
