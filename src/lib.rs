@@ -49,6 +49,7 @@
 // Validation writes `!(x > 0.0)` on purpose: NaN must fail the check too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod bench;
 #[deny(missing_docs)]
 pub mod density;
 #[deny(missing_docs)]
@@ -59,6 +60,7 @@ pub mod exact;
 pub mod init;
 #[deny(missing_docs)]
 pub mod io;
+pub mod jobs;
 #[deny(missing_docs)]
 pub mod kernel;
 #[deny(missing_docs)]

@@ -1,5 +1,11 @@
-//! The process's resident memory, from Linux's /proc/self/status (None
-//! elsewhere): what a benchmark reports as the solver's footprint.
+//! The machine's memory as the harness sees it, from Linux's /proc (None
+//! elsewhere): the process's resident memory, what a benchmark reports as
+//! the solver's footprint, and the memory available, against which a
+//! scene's estimate is checked before it runs (refused where it cannot fit,
+//! a warning where it takes most of it). The scene itself is valid on any
+//! machine; whether this one can run it is the harness's to say.
+
+use crate::scene::Scene;
 
 /// VmRSS (resident now) or VmHWM (peak since start or the last reset), in bytes.
 fn status_bytes(field: &str) -> Option<u64> {
@@ -29,6 +35,87 @@ pub fn peak_resident_bytes() -> Option<u64> {
 /// measures what came after (Linux ≥ 4.0); false where it cannot.
 pub fn reset_peak() -> bool {
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// Memory a particle takes while a scene runs: its fields, the solver's
+/// per-particle state and its share of the neighbour list (generous).
+const BYTES_PER_PARTICLE: f64 = 2048.0;
+
+/// Memory a particle takes in one kept snapshot (its fields and a few extra columns).
+const SNAPSHOT_BYTES_PER_PARTICLE: f64 = 160.0;
+
+/// A run whose estimate takes more than this share of the available memory is warned of.
+const LARGE_SHARE: f64 = 0.5;
+
+/// The machine's available memory (MemAvailable in /proc/meminfo), or
+/// 16 GiB where it cannot be read.
+pub fn available_bytes() -> f64 {
+    static AVAILABLE: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *AVAILABLE.get_or_init(|| {
+        let kib = std::fs::read_to_string("/proc/meminfo")
+            .ok()
+            .and_then(|text| {
+                let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+                line.split_whitespace().nth(1)?.parse::<f64>().ok()
+            });
+        kib.map_or(16.0 * (1u64 << 30) as f64, |kib| kib * 1024.0)
+    })
+}
+
+/// What a scene's run would hold: the solver's state and the snapshots kept.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// The solver's particles, fields and neighbour list.
+    pub solver: f64,
+    /// The snapshots kept of them, one per output time.
+    pub snapshots: f64,
+}
+
+impl Estimate {
+    /// The estimate of a run of `scene`.
+    pub fn of(scene: &Scene) -> Self {
+        let n = scene.particles.count as f64;
+        Self {
+            solver: n * BYTES_PER_PARTICLE,
+            snapshots: scene.snapshot_times().len() as f64 * n * SNAPSHOT_BYTES_PER_PARTICLE,
+        }
+    }
+
+    /// Whether the run fits in `available` bytes: the first thing that does
+    /// not, as (scene key, reason); a warning where it takes most of it.
+    pub fn check(&self, scene: &Scene, available: f64) -> Result<Option<String>, (String, String)> {
+        let gib = |bytes: f64| bytes / (1u64 << 30) as f64;
+        let n = scene.particles.count;
+        let total = self.solver + self.snapshots;
+        if self.solver > available {
+            return Err((
+                "particles.count".into(),
+                format!(
+                    "{n} particles need about {:.1} GiB, more than the {:.1} GiB this machine has available",
+                    gib(self.solver),
+                    gib(available)
+                ),
+            ));
+        }
+        if total > available {
+            return Err((
+                "output_times".into(),
+                format!(
+                    "{} snapshots of {n} particles need about {:.1} GiB with the run, more than the {:.1} GiB this machine has available",
+                    scene.snapshot_times().len(),
+                    gib(total),
+                    gib(available)
+                ),
+            ));
+        }
+        Ok((total > LARGE_SHARE * available).then(|| {
+            format!(
+                "the run needs about {:.1} GiB, most of the {:.1} GiB this machine has available",
+                gib(total),
+                gib(available)
+            )
+        }))
+    }
 }
 
 #[cfg(test)]

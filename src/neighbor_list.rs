@@ -5,6 +5,7 @@
 //! that only the wider of the two supports covers is in both rows.
 
 use crate::domain::Domain;
+use crate::kernel::SUPPORT;
 use crate::neighbors::CellGrid;
 use crate::space::Vector;
 use rayon::prelude::*;
@@ -181,6 +182,21 @@ impl<const D: usize> NeighborList<D> {
                 let dx = domain.separation(&x, &positions[j]);
                 (j, dx, dx.norm())
             })
+    }
+
+    /// The particles j of i's row that interact with it, r < 2 max(h_i, h_j),
+    /// with x_i − x_j and r, for smoothing lengths `h`.
+    #[inline]
+    pub fn interacting<'a>(
+        &'a self,
+        i: usize,
+        positions: &'a [Vector<D>],
+        h: &'a [f64],
+        domain: &'a Domain<D>,
+    ) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
+        let h_i = h[i];
+        self.row(i, positions, domain)
+            .filter(move |&(j, _, r)| r < SUPPORT * h_i.max(h[j]))
     }
 }
 

@@ -4,16 +4,20 @@
 use crate::domain::Boundary;
 use crate::effects::{Context, EffectsSpec, FileError};
 use crate::kernel::KernelKind;
-use crate::materials::{Explosive, MaterialSpec, MaterialState, Materials};
+use crate::materials::{Explosive, MaterialSpec, Materials};
 use crate::solver::{StepMode, TimeStepControl};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
+mod blast;
 mod exact;
+mod region;
 mod shape;
 mod velocity;
+pub use blast::{Ambient, Blast};
 pub use exact::ExactTable;
+pub use region::{ParticleState, Perturbation, Region};
 pub use shape::Shape;
 pub use velocity::{GreshoVortex, VelocityField};
 
@@ -86,36 +90,6 @@ impl Units {
     }
 }
 
-/// Energy deposited at a point, kernel-weighted over the particles within
-/// `radius_in_h` ambient smoothing lengths of `center`: the deposit radius
-/// shrinks with the particle spacing, as N^(-1/D).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Blast {
-    pub energy: f64,
-    pub center: Vec<f64>,
-    pub radius_in_h: f64,
-    /// With `ambient = "contrast"`, every other particle gets this fraction
-    /// (in [0, 1)) of the largest particle's specific internal energy.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub contrast: Option<f64>,
-    #[serde(default, skip_serializing_if = "is_default")]
-    pub ambient: Ambient,
-}
-
-/// What the particles' own energy becomes under a blast.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Ambient {
-    /// Replaced: the deposit's particles get their share, every other one
-    /// `contrast` times the largest specific energy (a cold ambient gas).
-    #[default]
-    Contrast,
-    /// Kept: the deposit is added on top of the regions' energy (a warm
-    /// ambient gas); `contrast` is not used.
-    Region,
-}
-
 fn is_default<T: Default + PartialEq>(value: &T) -> bool {
     *value == T::default()
 }
@@ -159,143 +133,6 @@ pub struct KernelSpec {
     pub kind: KernelKind,
     /// h = η (m/ρ)^(1/D).
     pub eta: f64,
-}
-
-/// An initial state on a box (`lower`, `upper`) or a round `shape`.
-///
-/// The particles are laid out on the box regions; those inside a round
-/// region then take its state and material (keeping the box's spacing), or,
-/// where the round region sets its own `count` or `spacing`, are replaced
-/// by its own layout. By default the scene's `particles.count` is shared
-/// out by mass (equal-mass particles); a region's `count` (particles in
-/// it) or `spacing` sets its own, and then every box region must set one.
-///
-/// The velocity is uniform (`v = [..]`, zero if absent) or a field
-/// (`velocity = { kind = .. }`, [`VelocityField`]), not both; `perturbation`
-/// adds to either. The specific energy is computed per particle, from the
-/// pressure at its position where the region gives `p`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Region {
-    /// The box's corners; left out for a round region.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub lower: Vec<f64>,
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub upper: Vec<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shape: Option<Shape>,
-    /// The region's material; may be left out when the scene has only one.
-    #[serde(default)]
-    pub material: Option<String>,
-    pub rho: f64,
-    /// The pressure, or else `e`, the specific internal energy (exactly one).
-    #[serde(default)]
-    pub p: Option<f64>,
-    #[serde(default)]
-    pub e: Option<f64>,
-    #[serde(default)]
-    pub v: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<VelocityField>,
-    #[serde(default)]
-    pub perturbation: Option<Perturbation>,
-    /// The number of particles in the region (at most one of `count` and `spacing`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub count: Option<usize>,
-    /// The particle spacing in the region.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub spacing: Option<f64>,
-}
-
-/// A particle's initial velocity and specific internal energy.
-pub struct ParticleState {
-    pub v: Vec<f64>,
-    pub e: f64,
-}
-
-impl Region {
-    /// The id of the region's material.
-    pub fn material_id(&self, materials: &Materials) -> Option<usize> {
-        match &self.material {
-            Some(name) => materials.id(name),
-            None => (materials.len() == 1).then_some(0),
-        }
-    }
-
-    /// The specific internal energy of the region's state (at the centre
-    /// of a vortex).
-    pub fn energy(&self, materials: &Materials) -> f64 {
-        self.energy_at_pressure(self.p, materials)
-    }
-
-    /// The specific internal energy from `e`, or else from the pressure `p`.
-    fn energy_at_pressure(&self, p: Option<f64>, materials: &Materials) -> f64 {
-        match (self.e, p) {
-            (Some(e), _) => e,
-            (None, Some(p)) => {
-                let id = self
-                    .material_id(materials)
-                    .expect("validated: the material exists");
-                materials
-                    .energy_for_pressure(id, self.rho, p)
-                    .expect("validated: a region giving p is of a gas or JWL")
-            }
-            (None, None) => unreachable!("validated: the region gives p or e"),
-        }
-    }
-
-    /// The state a particle of this region at `x` starts with: the one
-    /// mapping from position to state that the initial conditions use.
-    pub fn state_at(&self, x: &[f64], domain: &DomainSpec, materials: &Materials) -> ParticleState {
-        let mut v = match (&self.v, &self.velocity) {
-            (_, Some(field)) => field.velocity(x),
-            (Some(v), None) => v.clone(),
-            (None, None) => vec![0.0; x.len()],
-        };
-        if let Some(perturbation) = &self.perturbation {
-            for (k, v) in v.iter_mut().enumerate() {
-                let (lo, hi) = (domain.lower[k], domain.upper[k]);
-                let phase =
-                    2.0 * std::f64::consts::PI * perturbation.modes[k] * (x[k] - lo) / (hi - lo);
-                *v += perturbation.amplitude * phase.sin();
-            }
-        }
-        let p = match (&self.velocity, self.p) {
-            (Some(field), Some(p)) => Some(field.pressure(p, x)),
-            (_, p) => p,
-        };
-        ParticleState {
-            v,
-            e: self.energy_at_pressure(p, materials),
-        }
-    }
-
-    /// The region's own particle spacing (from `spacing`, or `count` in its
-    /// `volume`), if it sets one.
-    pub fn own_spacing(&self, volume: f64, dim: usize) -> Option<f64> {
-        match (self.count, self.spacing) {
-            (Some(count), _) => Some((volume / count as f64).powf(1.0 / dim as f64)),
-            (None, spacing) => spacing,
-        }
-    }
-
-    /// The box's volume (an area in 2D, a length in 1D).
-    pub fn box_volume(&self) -> f64 {
-        self.lower
-            .iter()
-            .zip(&self.upper)
-            .map(|(l, u)| u - l)
-            .product()
-    }
-}
-
-/// A velocity perturbation v_k += A sin(2π n_k (x_k − lower_k) / L_k) along each axis k.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Perturbation {
-    pub amplitude: f64,
-    /// Wave numbers n_k per axis (whole periods over the domain).
-    pub modes: Vec<f64>,
 }
 
 impl Scene {
@@ -474,7 +311,6 @@ impl Scene {
         if self.particles.count == 0 {
             return fail("particles.count", "must be at least 1 (got 0)".into());
         }
-        self.check_memory()?;
         if self.particles.arrangement == Arrangement::Hexagonal && self.dim != 2 {
             return fail(
                 "particles.arrangement",
@@ -504,7 +340,6 @@ impl Scene {
             materials: &materials,
         })?;
         self.validate_regions(&materials)?;
-        self.check_step_count(&materials)?;
         if let Some(burn) = &self.effects.burn {
             if !self.domain.contains(&burn.origin) {
                 return fail(
@@ -527,77 +362,6 @@ impl Scene {
         let d = &self.domain;
         let volume: f64 = (0..self.dim).map(|k| d.upper[k] - d.lower[k]).product();
         (volume / self.particles.count as f64).powf(1.0 / self.dim as f64)
-    }
-
-    /// Refuses a run whose particles, with the snapshots kept of them,
-    /// would not fit in the machine's available memory.
-    fn check_memory(&self) -> Result<(), (String, String)> {
-        let available = available_memory();
-        let n = self.particles.count as f64;
-        let solver = n * BYTES_PER_PARTICLE;
-        let snapshots = self.snapshot_times().len() as f64 * n * SNAPSHOT_BYTES_PER_PARTICLE;
-        let gib = |bytes: f64| bytes / (1u64 << 30) as f64;
-        if solver > available {
-            return Err((
-                "particles.count".into(),
-                format!(
-                    "{} particles need about {:.1} GiB, more than the {:.1} GiB available",
-                    self.particles.count,
-                    gib(solver),
-                    gib(available)
-                ),
-            ));
-        }
-        if solver + snapshots > available {
-            return Err((
-                "output_times".into(),
-                format!(
-                    "{} snapshots of {} particles need about {:.1} GiB with the run, more than the {:.1} GiB available",
-                    self.snapshot_times().len(),
-                    self.particles.count,
-                    gib(solver + snapshots),
-                    gib(available)
-                ),
-            ));
-        }
-        Ok(())
-    }
-
-    /// Refuses a scene whose initial signal speeds (sound speed, flow and
-    /// perturbation) would need an absurd number of Courant steps.
-    fn check_step_count(&self, materials: &Materials) -> Result<(), (String, String)> {
-        let h = self.kernel.eta * self.spacing();
-        for (r, region) in self.regions.iter().enumerate() {
-            let id = region.material_id(materials).expect("validated material");
-            let state = MaterialState::new(region.rho, region.energy(materials));
-            let c = materials.evaluate(id, &state).c;
-            let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let flow = region.v.as_deref().map_or(0.0, norm);
-            let wiggle = region
-                .perturbation
-                .as_ref()
-                .map_or(0.0, |p| p.amplitude.abs() * (self.dim as f64).sqrt());
-            let steps = self.end_time * (c + flow + wiggle) / (self.time_step.courant * h);
-            // NaN (a material without a sound speed at rest) is not refused here
-            if steps > MAX_ESTIMATED_STEPS {
-                let key = if wiggle > c.max(flow) {
-                    "perturbation.amplitude"
-                } else if flow > c {
-                    "v"
-                } else {
-                    "rho"
-                };
-                return Err((
-                    format!("regions[{r}].{key}"),
-                    format!(
-                        "signal speed {:e} (sound speed {c:e}) needs about {steps:.1e} time steps \
-                         to reach end_time, more than {MAX_ESTIMATED_STEPS:e}",
-                        c + flow + wiggle
-                    ),
-                ));
-            }
-        }
-        Ok(())
     }
 
     fn validate_regions(&self, materials: &Materials) -> Result<(), (String, String)> {
@@ -724,224 +488,8 @@ impl DomainSpec {
     }
 }
 
-impl Region {
-    /// The first violated rule, with keys inside the region's table.
-    fn validate(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
-        let fail = |field: &str, reason: String| Err((field.to_string(), reason));
-        let (dim, d) = (scene.dim, &scene.domain);
-        match &self.shape {
-            Some(_) if !(self.lower.is_empty() && self.upper.is_empty()) => {
-                return fail(
-                    "shape",
-                    "a round region has no lower and upper: give either a box or a shape".into(),
-                );
-            }
-            Some(shape) => shape.validate(dim, d).map_err(within("shape"))?,
-            None => self.validate_box(d, dim)?,
-        }
-        match (self.count, self.spacing) {
-            (Some(_), Some(_)) => {
-                return fail("count", "give at most one of count and spacing".into());
-            }
-            (Some(0), None) => return fail("count", "must be at least 1 (got 0)".into()),
-            (None, Some(s)) if !(s > 0.0 && s.is_finite()) => {
-                return fail("spacing", format!("must be positive (got {s})"));
-            }
-            _ => {}
-        }
-        let Some(material) = self.material_id(materials) else {
-            return fail(
-                "material",
-                match &self.material {
-                    Some(name) => format!("no material named `{name}`"),
-                    None => "the scene has several materials: name the region's".into(),
-                },
-            );
-        };
-        let context = Context { dim, materials };
-        if materials.reacts(material) && !scene.effects.advances(material, &context) {
-            return fail(
-                "material",
-                format!(
-                    "`{}` reacts, but no effect of the scene advances its reaction (e.g. effects.burn)",
-                    materials.name(material)
-                ),
-            );
-        }
-        if !(self.rho > 0.0 && self.rho.is_finite()) {
-            return fail(
-                "rho",
-                format!("density must be positive (got {})", self.rho),
-            );
-        }
-        match (self.p, self.e) {
-            (Some(p), None) if !(p >= 0.0 && p.is_finite()) => {
-                return fail("p", format!("pressure must be non-negative (got {p})"));
-            }
-            (Some(_), None)
-                if materials
-                    .energy_for_pressure(material, self.rho, 0.0)
-                    .is_none() =>
-            {
-                return fail(
-                    "p",
-                    format!(
-                        "a region of `{}` gives its energy e, not p",
-                        materials.name(material)
-                    ),
-                );
-            }
-            (None, Some(e)) if !(e >= 0.0 && e.is_finite()) => {
-                return fail(
-                    "e",
-                    format!("internal energy must be non-negative (got {e})"),
-                );
-            }
-            (Some(_), None) | (None, Some(_)) => {}
-            _ => {
-                return fail(
-                    "p",
-                    "give exactly one of the pressure p and the internal energy e".into(),
-                )
-            }
-        }
-        if let Some(v) = &self.v {
-            check_axes(v, dim, "v")?;
-        }
-        if let Some(field) = &self.velocity {
-            if self.v.is_some() {
-                return fail(
-                    "velocity",
-                    "give either a uniform v or a velocity field, not both".into(),
-                );
-            }
-            field
-                .validate(dim, self.rho, self.p)
-                .map_err(within("velocity"))?;
-        }
-        if let Some(perturbation) = &self.perturbation {
-            check_axes(&perturbation.modes, dim, "perturbation.modes")?;
-            if !perturbation.amplitude.is_finite() {
-                return fail("perturbation.amplitude", "must be finite".into());
-            }
-        }
-        Ok(())
-    }
-
-    fn validate_box(&self, d: &DomainSpec, dim: usize) -> Result<(), (String, String)> {
-        check_axes(&self.lower, dim, "lower")?;
-        check_axes(&self.upper, dim, "upper")?;
-        for k in 0..dim {
-            if !(d.lower[k] <= self.lower[k]
-                && self.lower[k] < self.upper[k]
-                && self.upper[k] <= d.upper[k])
-            {
-                return Err((
-                    "upper".into(),
-                    format!("axis {k}: the region must be a non-empty box inside the domain"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
-impl Blast {
-    fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
-        check_axes(&self.center, scene.dim, "blast.center")?;
-        if !scene.domain.contains(&self.center) {
-            return Err((
-                "blast.center".into(),
-                format!("must lie inside the domain (got {:?})", self.center),
-            ));
-        }
-        for (key, value) in [
-            ("blast.energy", self.energy),
-            ("blast.radius_in_h", self.radius_in_h),
-        ] {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err((key.into(), format!("must be positive (got {value})")));
-            }
-        }
-        match (self.ambient, self.contrast) {
-            (Ambient::Contrast, Some(contrast)) if !(0.0..1.0).contains(&contrast) => {
-                return Err((
-                    "blast.contrast".into(),
-                    format!("must lie in [0, 1) (got {contrast})"),
-                ));
-            }
-            (Ambient::Contrast, None) => {
-                return Err((
-                    "blast.contrast".into(),
-                    "needed with ambient = \"contrast\" (the default)".into(),
-                ));
-            }
-            (Ambient::Region, Some(_)) => {
-                return Err((
-                    "blast.contrast".into(),
-                    "not used with ambient = \"region\": leave it out".into(),
-                ));
-            }
-            _ => {}
-        }
-        // the deposit must cover a few particles, and not the whole box
-        let in_spacings = self.radius_in_h * scene.kernel.eta;
-        if in_spacings < 1.0 {
-            return Err((
-                "blast.radius_in_h".into(),
-                format!(
-                    "the deposit radius ({} h = {in_spacings} particle spacings) must span at least one spacing",
-                    self.radius_in_h
-                ),
-            ));
-        }
-        let d = &scene.domain;
-        let radius = in_spacings * scene.spacing();
-        let half_box = (0..scene.dim)
-            .map(|k| 0.5 * (d.upper[k] - d.lower[k]))
-            .fold(f64::INFINITY, f64::min);
-        if radius >= half_box {
-            return Err((
-                "blast.radius_in_h".into(),
-                format!(
-                    "the deposit radius {radius:e} at {} particles covers the domain (half its \
-                     smallest extent is {half_box:e}): use more particles or a smaller radius",
-                    scene.particles.count
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// The most output times a scene may ask for.
 const MAX_OUTPUT_TIMES: usize = 10_000;
-
-/// The most time steps a scene's initial state may need (estimated from
-/// its signal speeds): beyond it a run takes days, or never ends.
-const MAX_ESTIMATED_STEPS: f64 = 1e8;
-
-/// Memory a particle takes while a scene runs: its fields, the solver's
-/// per-particle state and its share of the neighbour list (generous).
-const BYTES_PER_PARTICLE: f64 = 2048.0;
-
-/// Memory a particle takes in one kept snapshot (its fields and a few extra columns).
-const SNAPSHOT_BYTES_PER_PARTICLE: f64 = 160.0;
-
-/// The machine's available memory (MemAvailable in /proc/meminfo), or
-/// 16 GiB where it cannot be read.
-fn available_memory() -> f64 {
-    static AVAILABLE: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
-    *AVAILABLE.get_or_init(|| {
-        let kib = std::fs::read_to_string("/proc/meminfo")
-            .ok()
-            .and_then(|text| {
-                let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-                line.split_whitespace().nth(1)?.parse::<f64>().ok()
-            });
-        kib.map_or(16.0 * (1u64 << 30) as f64, |kib| kib * 1024.0)
-    })
-}
 
 /// Prefixes the key of an error found inside a table with the table's key.
 fn within(table: &str) -> impl Fn((String, String)) -> (String, String) + '_ {

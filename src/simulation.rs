@@ -2,6 +2,7 @@
 //! output times, measure the result against the scene's exact solution.
 
 pub mod case_store;
+pub mod estimate;
 pub mod glass_cache;
 mod refined;
 
@@ -153,7 +154,8 @@ pub struct Summary {
     /// How often the neighbour list was built (it is kept across steps otherwise).
     #[serde(default)]
     pub neighbor_list_builds: u64,
-    /// What the set-up warns of (a glass that did not relax), one line each.
+    /// What the set-up warns of (a glass that did not relax, a run that
+    /// takes most of the machine's memory), one line each.
     #[serde(default)]
     pub warnings: Vec<String>,
 }
@@ -248,7 +250,8 @@ fn run_in<const D: usize>(
         reason,
     })?;
     let started = Instant::now();
-    let (mut solver, spacing, warnings) = solver_for::<D>(scene)?;
+    let (mut solver, spacing, mut warnings) = solver_for::<D>(scene)?;
+    warnings.extend(estimate::check(scene).ok().flatten());
     let setup_seconds = started.elapsed().as_secs_f64();
     let stepping = Instant::now();
     let start = Invariants::of(&solver);
@@ -329,7 +332,7 @@ pub fn reference_for(scene: &Scene) -> Result<Option<Box<dyn Reference>>, ExactE
 /// then its `[exact]` table against the scene.
 pub fn load_scene(path: &std::path::Path) -> Result<Scene, SceneError> {
     let scene = Scene::load(path)?;
-    check_exact(&scene, path)?;
+    harness_checks(&scene, path)?;
     Ok(scene)
 }
 
@@ -337,25 +340,30 @@ pub fn load_scene(path: &std::path::Path) -> Result<Scene, SceneError> {
 /// names it in errors.
 pub fn parse_scene(text: &str, file: &std::path::Path) -> Result<Scene, SceneError> {
     let scene = Scene::parse(text, file)?;
-    check_exact(&scene, file)?;
+    harness_checks(&scene, file)?;
     Ok(scene)
 }
 
 /// The checks a scene passes beyond its own (`Scene::revalidate`, which
 /// this runs first, after a change such as its particle count): its
-/// `[exact]` table read by its kind and checked against the scene.
+/// `[exact]` table read by its kind and checked against the scene, and its
+/// memory estimate against this machine's.
 pub fn check_scene(scene: &Scene, file: &std::path::Path) -> Result<(), SceneError> {
     scene.revalidate(file)?;
-    check_exact(scene, file)
+    harness_checks(scene, file)
 }
 
-/// The scene's `[exact]` table read by its kind and checked against the scene.
-fn check_exact(scene: &Scene, file: &std::path::Path) -> Result<(), SceneError> {
-    exact::check(scene).map_err(|(key, reason)| SceneError::Invalid {
-        file: file.to_path_buf(),
-        key,
-        reason,
-    })
+/// The harness's own checks of a valid scene: its `[exact]` table read by
+/// its kind and checked against the scene, and its memory estimate against
+/// this machine's.
+fn harness_checks(scene: &Scene, file: &std::path::Path) -> Result<(), SceneError> {
+    estimate::check(scene)
+        .and_then(|_| exact::check(scene))
+        .map_err(|(key, reason)| SceneError::Invalid {
+            file: file.to_path_buf(),
+            key,
+            reason,
+        })
 }
 
 /// The conserved totals at the start of a run.

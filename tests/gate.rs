@@ -13,7 +13,7 @@ fn gate(name: &str) {
     let golden = name.rsplit('/').next().unwrap();
     let out = tempfile::tempdir().unwrap();
     let options = SweepOptions {
-        quick: true,
+        tier: blastsph::study::Tier::Quick,
         out: out.path().to_path_buf(),
         threads: None,
         vtk: false,

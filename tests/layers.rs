@@ -23,8 +23,6 @@ const LAYERS: [(&str, &[&str]); 4] = [
             "effects",
             "solver",
             "snapshot",
-            "io",
-            "memory",
         ],
     ),
     ("input", &["scene", "init"]),
@@ -32,7 +30,11 @@ const LAYERS: [(&str, &[&str]); 4] = [
     (
         "harness",
         &[
+            "io",
+            "memory",
             "simulation",
+            "bench",
+            "jobs",
             "refined",
             "case_store",
             "study",
@@ -122,6 +124,238 @@ fn references_are_read_from_code_only() {
         .map(String::from)
         .into();
     assert_eq!(found, expected);
+}
+
+/// The effects a scene can switch on, by their registry names and their
+/// files' names under src/effects/.
+fn effect_names(src: &Path) -> BTreeSet<String> {
+    let registry = std::fs::read_to_string(src.join("effects/mod.rs")).expect("effects/mod.rs");
+    let code = strip(&registry);
+    let start = code.find("registry!").expect("the registry line");
+    let body = &code[start..code[start..].find('}').expect("its end") + start];
+    let mut names: BTreeSet<String> = tokens(body)
+        .windows(2)
+        .filter(|pair| pair[1] == ":" && is_identifier(pair[0]))
+        .map(|pair| pair[0].to_string())
+        .collect();
+    for entry in std::fs::read_dir(src.join("effects")).expect("src/effects lists") {
+        let path = entry.expect("an entry").path();
+        let stem = path
+            .file_stem()
+            .expect("a name")
+            .to_string_lossy()
+            .to_string();
+        if !["mod", "registry", "evaluation"].contains(&stem.as_str()) {
+            names.insert(stem);
+        }
+    }
+    names
+}
+
+#[test]
+fn the_solver_names_no_effect() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let effects = effect_names(&src);
+    assert!(
+        effects.contains("viscosity") && effects.contains("adaptive_h"),
+        "{effects:?}"
+    );
+    let mut named = Vec::new();
+    for file in rust_files(&src.join("solver")) {
+        let code = strip(&std::fs::read_to_string(&file).expect("readable source"));
+        for token in tokens(&code) {
+            if effects.contains(token) {
+                named.push(format!("{}: {token}", file.display()));
+            }
+        }
+    }
+    assert!(
+        named.is_empty(),
+        "the solver names effects:\n  {}",
+        named.join("\n  ")
+    );
+}
+
+#[test]
+fn anyhow_is_used_in_the_driver_only() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let users: Vec<String> = rust_files(&src)
+        .into_iter()
+        .filter(|file| !file.starts_with(src.join("bin")))
+        .filter(|file| {
+            let code = strip(&std::fs::read_to_string(file).expect("readable source"));
+            tokens(&code).contains(&"anyhow")
+        })
+        .map(|file| file.display().to_string())
+        .collect();
+    assert!(users.is_empty(), "the library uses anyhow: {users:?}");
+}
+
+#[test]
+fn files_inside_a_module_use_each_other_without_cycles() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut problems = Vec::new();
+    for folder in folders(&src) {
+        let edges = sibling_edges(&folder);
+        let graph: BTreeMap<&str, Vec<&str>> = edges
+            .iter()
+            .map(|(from, to)| (from.as_str(), to.iter().map(String::as_str).collect()))
+            .collect();
+        for cycle in cycles(&graph) {
+            problems.push(format!("{}: {}", folder.display(), cycle.join(" -> ")));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "files use each other around a cycle:\n  {}",
+        problems.join("\n  ")
+    );
+}
+
+#[test]
+fn a_cycle_of_sibling_files_is_found() {
+    let folder = tempfile::tempdir().unwrap();
+    std::fs::write(folder.path().join("mod.rs"), "mod a; mod b;").unwrap();
+    std::fs::write(folder.path().join("a.rs"), "use super::b::thing;").unwrap();
+    std::fs::write(folder.path().join("b.rs"), "fn f() { super::a::other(); }").unwrap();
+    let edges = sibling_edges(folder.path());
+    assert_eq!(edges["a"], BTreeSet::from(["b".to_string()]));
+    assert_eq!(edges["b"], BTreeSet::from(["a".to_string()]));
+}
+
+/// The longest function and file the code may hold, in lines.
+const MAX_FUNCTION_LINES: usize = 120;
+const MAX_FILE_LINES: usize = 900;
+
+#[test]
+fn no_function_is_long_and_no_file_is_large() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut problems = Vec::new();
+    for file in rust_files(&src) {
+        let text = std::fs::read_to_string(&file).expect("readable source");
+        let lines = text.lines().count();
+        if lines > MAX_FILE_LINES {
+            problems.push(format!("{}: {lines} lines", file.display()));
+        }
+        for (name, length) in function_lengths(&strip(&text)) {
+            if length > MAX_FUNCTION_LINES {
+                problems.push(format!("{}: fn {name} is {length} lines", file.display()));
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "too long:\n  {}",
+        problems.join("\n  ")
+    );
+}
+
+#[test]
+fn function_lengths_count_from_the_signature_to_the_closing_brace() {
+    let code = "fn a() {\n    let x = { 1 };\n}\n\nfn b(x: u8) -> u8\nwhere\n{\n    x\n}\ntrait T { fn c(&self); }\n";
+    assert_eq!(
+        function_lengths(code),
+        vec![("a".to_string(), 3), ("b".to_string(), 5)]
+    );
+}
+
+/// Each function of (stripped) `code` that has a body, with its length in
+/// lines from `fn` to its closing brace.
+fn function_lengths(code: &str) -> Vec<(String, usize)> {
+    let lines: Vec<&str> = code.lines().collect();
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        let words = tokens(lines[i]);
+        let Some(at) = words.iter().position(|&w| w == "fn") else {
+            i += 1;
+            continue;
+        };
+        let Some(&name) = words.get(at + 1).filter(|w| is_identifier(w)) else {
+            i += 1;
+            continue;
+        };
+        // the body opens at the first `{` after the signature, unless a `;` ends it first
+        let (mut depth, mut opened, mut end) = (0i64, false, None);
+        let column = lines[i].find("fn").expect("found above");
+        'scan: for (j, line) in lines.iter().enumerate().skip(i) {
+            let text = if j == i { &line[column..] } else { line };
+            for c in text.chars() {
+                match c {
+                    ';' if !opened => break 'scan,
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' if opened => {
+                        depth -= 1;
+                        if depth == 0 {
+                            end = Some(j);
+                            break 'scan;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        match end {
+            Some(j) => {
+                found.push((name.to_string(), j - i + 1));
+                i += 1;
+            }
+            None => i += 1,
+        }
+    }
+    found
+}
+
+/// Every folder of `dir` (a module's files), `dir` among them.
+fn folders(dir: &Path) -> Vec<PathBuf> {
+    let mut found = vec![dir.to_path_buf()];
+    for entry in std::fs::read_dir(dir).expect("a folder lists") {
+        let path = entry.expect("an entry").path();
+        if path.is_dir() {
+            found.extend(folders(&path));
+        }
+    }
+    found
+}
+
+/// For each file of `folder` but mod.rs (and each subfolder), the sibling
+/// files it names as `super::X` (also in `use super::{a, b}`).
+fn sibling_edges(folder: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let mut siblings = BTreeMap::new();
+    for entry in std::fs::read_dir(folder).expect("a folder lists") {
+        let path = entry.expect("an entry").path();
+        let stem = path
+            .file_stem()
+            .expect("a name")
+            .to_string_lossy()
+            .to_string();
+        let files = if path.is_dir() {
+            rust_files(&path)
+        } else if path.extension().is_some_and(|e| e == "rs") && stem != "mod" {
+            vec![path]
+        } else {
+            continue;
+        };
+        siblings.insert(stem, files);
+    }
+    let names: BTreeSet<String> = siblings.keys().cloned().collect();
+    siblings
+        .iter()
+        .map(|(name, files)| {
+            let named: BTreeSet<String> = files
+                .iter()
+                .flat_map(|file| {
+                    let text = std::fs::read_to_string(file).expect("readable source");
+                    named_after(&text, "super")
+                })
+                .filter(|other| other != name && names.contains(other))
+                .collect();
+            (name.clone(), named)
+        })
+        .collect()
 }
 
 /// Every problem with `edges`: modules without a layer, edges that run up
@@ -264,13 +498,19 @@ fn rust_files(dir: &Path) -> Vec<PathBuf> {
 /// The top-level modules `text` names after `crate::`, in code (comments,
 /// strings and character literals are skipped).
 fn references(text: &str) -> Vec<String> {
+    named_after(text, "crate")
+}
+
+/// The names `text` gives right after `root::` (`crate` or `super`), in
+/// code, with each top-level item of `use root::{a, b::c}`.
+fn named_after(text: &str, root: &str) -> Vec<String> {
     let code = strip(text);
     let tokens = tokens(&code);
     let mut found = Vec::new();
     let mut i = 0;
     while i < tokens.len() {
         let after_dollar = i > 0 && tokens[i - 1] == "$";
-        if tokens[i] == "crate" && !after_dollar && tokens.get(i + 1) == Some(&"::") {
+        if tokens[i] == root && !after_dollar && tokens.get(i + 1) == Some(&"::") {
             match tokens.get(i + 2) {
                 Some(&"{") => {
                     // use crate::{a, b::c, d::{e, f}}: the first name of each top-level item

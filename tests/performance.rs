@@ -5,6 +5,7 @@
 
 mod common;
 
+use blastsph::bench;
 use blastsph::report::performance;
 use blastsph::simulation;
 
@@ -63,7 +64,7 @@ fn a_bench_counts_its_steps_and_memory() {
 #[test]
 fn the_pair_timings_measure_every_loop_on_the_same_pairs() {
     let scene = common::scene("sedov.toml", 2000);
-    let timings = performance::pair_timings(&scene).unwrap();
+    let timings = bench::pair_timings(&scene).unwrap();
     assert_eq!(timings.particles, 2000);
     // η = 1.2 in 2D: π (2.4)² ≈ 18 neighbours within 2h, more in the shell
     assert!(
@@ -83,7 +84,7 @@ fn the_pair_timings_measure_every_loop_on_the_same_pairs() {
 
 #[test]
 fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_threads() {
-    let run = |threads, rate| performance::BenchRun {
+    let run = |threads, rate| bench::BenchRun {
         scene: "studies/bench_box2d.toml".into(),
         dim: 2,
         particles: 64_000,
@@ -94,8 +95,12 @@ fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_th
         peak_memory_bytes: Some(200_000_000),
         bytes_per_particle: Some(3000.0),
     };
-    let measured = performance::Performance {
-        pairs: performance::PairTimings {
+    let measured = bench::Performance {
+        tier: blastsph::study::Tier::Quick,
+        revision: "test".into(),
+        code_hash: String::new(),
+        throughput: Vec::new(),
+        pairs: bench::PairTimings {
             scene: "sedov".into(),
             particles: 18_000,
             pairs_per_particle: 20.0,
@@ -110,14 +115,14 @@ fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_th
         // at half the rate takes 0.4 of the time
         step_modes: vec![(
             run(2, 1e6),
-            performance::BenchRun {
+            bench::BenchRun {
                 seconds: 0.512,
                 ..run(2, 0.5e6)
             },
         )],
     };
     let mut page = String::new();
-    performance::section(&mut page, &[], &measured);
+    performance::section(&mut page, &measured);
     for row in [
         "| bare, vectorised (the ceiling) | 2.0 | 1.00 |",
         "| bare, scalar | 8.0 | 4.00 |",

@@ -3,8 +3,9 @@
 mod common;
 
 use blastsph::metrics::fit_power_law;
-use blastsph::report::markdown;
+use blastsph::report::{figures, page};
 use blastsph::simulation;
+use blastsph::study::Tier;
 use blastsph::study::{self, significant, GateVerdict, Quantity, Study, SweepOptions};
 use std::path::{Path, PathBuf};
 
@@ -34,15 +35,22 @@ fn load_error(body: &str) -> String {
     format!("{:#}", Study::load(&path).unwrap_err())
 }
 
+/// The report of one study's outcome.
+fn report_page(study: &Study, outcome: &study::StudyOutcome) -> String {
+    page::page(&[page::Section::of(study, outcome, "test")], None)
+}
+
 fn sweep(study: &Study, out: &Path) -> study::StudyOutcome {
     let options = SweepOptions {
-        quick: true,
+        tier: Tier::Quick,
         out: out.to_path_buf(),
         threads: None,
         vtk: false,
         progress: &|_| {},
     };
-    study::sweep(study, &options).unwrap()
+    let outcome = study::sweep(study, &options).unwrap();
+    study::write_results(&out.join("results.csv"), &outcome).unwrap();
+    outcome
 }
 
 #[test]
@@ -293,7 +301,7 @@ max_energy_error = 1e-3
     let outcome = sweep(&study, &dir.path().join("out"));
     assert_eq!(outcome.gate(), GateVerdict::NotGated);
     assert!(study::enforce_gate(&outcome).is_ok());
-    let page = markdown::report(std::slice::from_ref(&outcome), None, "test");
+    let page = report_page(&study, &outcome);
     assert!(page.contains("**Gate:** not gated"), "{page}");
     assert!(!page.contains("**Gate:** passes"), "{page}");
 }
@@ -433,7 +441,7 @@ fn a_variant_may_name_its_own_scene_and_each_variant_shows_its_cost() {
         .map(|c| c.variant.as_str())
         .collect();
     assert_eq!(largest, ["base", "other"]);
-    let page = markdown::report(std::slice::from_ref(&outcome), None, "test");
+    let page = report_page(&study, &outcome);
     assert!(
         page.contains("| phase | base s | base share | other s | other share |"),
         "{page}"
@@ -487,7 +495,7 @@ fn a_case_that_stops_is_reported_and_fails_the_gate() {
     std::fs::write(dir.path().join("sod.toml"), scene).unwrap();
     let path = dir.path().join("stops.study.toml");
     let text = format!(
-        "name = \"stops\"\ntitle = \"stops\"\nscene = \"sod.toml\"\nhard_case = true\n{GOOD}"
+        "name = \"stops\"\ntitle = \"stops\"\nscene = \"sod.toml\"\npart = \"hard\"\n{GOOD}"
     );
     std::fs::write(&path, text).unwrap();
     let study = Study::load(&path).unwrap();
@@ -508,7 +516,7 @@ fn a_case_that_stops_is_reported_and_fails_the_gate() {
             .any(|f| f.contains("N=100: stopped: step 5")),
         "{failures:?}"
     );
-    let report = markdown::report(std::slice::from_ref(&outcome), None, "test");
+    let report = report_page(&study, &outcome);
     assert!(report.contains("# Hard cases"), "{report}");
     assert!(
         report.contains("| stops | cubic | 200 | stopped: step 5"),
@@ -543,7 +551,7 @@ fn a_scan_runs_each_variant_at_each_value_and_the_report_names_the_best() {
     );
     assert_eq!(study.variants[1].scene.kernel.eta, 1.6);
     let outcome = sweep(&study, &dir.path().join("out"));
-    let page = markdown::report(std::slice::from_ref(&outcome), None, "test");
+    let page = report_page(&study, &outcome);
     assert!(page.contains("**Scan of `kernel.eta`**"), "{page}");
     for base in ["cubic", "wendland_c2"] {
         let errors: Vec<f64> = ["1.2", "1.6"]
@@ -568,7 +576,7 @@ fn a_scan_runs_each_variant_at_each_value_and_the_report_names_the_best() {
         assert_eq!(row.matches("**").count(), 2, "{row}");
     }
     let plots = dir.path().join("plots");
-    markdown::study_plots(&plots, &outcome, "test").unwrap();
+    figures::study_plots(&plots, &outcome, "test").unwrap();
     let svg = std::fs::read_to_string(plots.join("convergence_rho.svg")).unwrap();
     assert!(
         svg.contains("a peer code"),

@@ -12,8 +12,10 @@
 pub mod checks;
 pub mod cj;
 pub mod detonation;
+mod dormand_prince;
 pub mod noh;
 pub mod noh_implosion;
+pub mod print;
 pub mod reactor;
 pub mod reference;
 pub mod refined;

@@ -78,6 +78,9 @@
 //! 0.851072, which predates their Table 4, is our α to seven digits.)
 //! The profiles agree with Kamm's (2000) four-decimal tables to rounding.
 
+use super::dormand_prince::{
+    dormand_prince, step_factor_after_acceptance, step_factor_after_rejection,
+};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -338,9 +341,6 @@ impl Profile {
     }
 }
 
-/// Relative and absolute step tolerances of the integration.
-const RTOL: f64 = 1e-12;
-const ATOL: f64 = 1e-12;
 /// Stop once the energy still inside is below this fraction of the total.
 const TAIL_FRACTION: f64 = 1e-15;
 /// Always tabulate at least down to this ln ξ before stopping.
@@ -432,142 +432,26 @@ impl Similarity {
     /// Integrates with the node spacing caps of [`max_step`] scaled by
     /// `refine`.
     fn solve_with(&self, refine: f64) -> Result<Profile, SedovError> {
-        let gamma = self.gamma;
-        let fail = |reason| SedovError::Integration { gamma, reason };
-        let gp1 = gamma + 1.0;
-        let gm1 = gamma - 1.0;
-        // Strong-shock state at ξ = 1 in the reduced variables.
-        let v2 = 2.0 / gp1;
-        let x2 = gm1 / gp1;
-        let w2 = gm1 / gp1;
-        let ln_g2 = (gp1 / gm1).ln();
-        let reference = [ln_g2, v2.ln(), (2.0 / gp1).ln()];
-
+        let shock = ShockState::of(self.gamma);
         let mut nodes = Nodes::default();
-        let record = |nodes: &mut Nodes, s: f64, l: &Local| {
-            nodes.s.push(s);
-            nodes.value.push([
-                l.ln_g - reference[0],
-                l.ln_u - reference[1],
-                l.ln_p - reference[2],
-            ]);
-            nodes.slope.push([l.d_ln_g, l.d_ln_u, l.d_ln_p]);
-        };
-
-        // Branch 1: independent variable τ = −s, unknowns (ln x, ln G, E_kin, E_th).
-        let from_x = |x: f64| ((1.0 + x) / gamma, (gm1 - x) / gamma);
-        let rhs_s = |tau: f64, y: &[f64; 4]| -> [f64; 4] {
-            let s = -tau;
-            let x = y[0].exp();
-            let (v, w) = from_x(x);
-            if !(w > 0.0) {
-                return [f64::NAN; 4];
-            }
-            let l = self.local(s, y[0], w, v, y[1]);
-            [-l.phi, -l.d_ln_g, l.kinetic, l.thermal]
-        };
-        let mut tau = 0.0;
-        let mut y = [x2.ln(), ln_g2, 0.0, 0.0];
-        let mut k1 = rhs_s(tau, &y);
-        let mut h: f64 = 1e-4;
-        record(&mut nodes, 0.0, &self.local(0.0, x2.ln(), w2, v2, ln_g2));
         let mut steps = 0;
-        let mut core = Core::PowerLaw;
-        let mut tail = [0.0, 0.0];
-        loop {
-            steps += 1;
-            if steps > MAX_STEPS {
-                return Err(fail("too many steps"));
-            }
-            h = h.min(refine * max_step(-tau));
-            let (y_new, k7, err) = dormand_prince(&rhs_s, tau, &y, &k1, h);
-            let (v_new, w_new) = from_x(y_new[0].exp());
-            if !(err <= 1.0) || !(w_new > 0.25 * w2) {
-                if h < 1e-300 {
-                    return Err(fail("step size underflow"));
-                }
-                h *= step_factor_after_rejection(err);
-                continue;
-            }
-            tau += h;
-            y = y_new;
-            k1 = k7;
-            h *= step_factor_after_acceptance(err);
-            let s = -tau;
-            let l = self.local(s, y[0], w_new, v_new, y[1]);
-            record(&mut nodes, s, &l);
-            if w_new < 0.5 * w2 {
-                // V is heading for 1: a vacuum core (spherical, γ > 7).
-                break;
-            }
-            // The energy left inside, from the local power laws.
-            let kin_rate = l.d_ln_g + 2.0 * l.d_ln_u + self.j;
-            let th_rate = l.d_ln_p + self.j;
-            if s < S_TABLE && kin_rate > 0.5 && th_rate > 0.5 {
-                let rest = [l.kinetic / kin_rate, l.thermal / th_rate];
-                if rest[0] + rest[1] < TAIL_FRACTION * (y[2] + y[3]) {
-                    tail = rest;
-                    break;
-                }
-            }
-            if s < S_FLOOR {
-                break;
-            }
-        }
-        let (mut kinetic, mut thermal) = (y[2] + tail[0], y[3] + tail[1]);
-
-        if -tau >= S_FLOOR && (gm1 - y[0].exp()) / gamma < 0.5 * w2 {
-            // Branch 2: τ = q = −ln(1 − V), unknowns (s, ln G, E_kin, E_th).
-            core = Core::Vacuum;
-            let from_q = |q: f64| {
-                let w = (-q).exp();
-                (1.0 - w, w, gm1 - gamma * w)
+        let out = self.shock_branch(&shock, refine, &mut nodes, &mut steps)?;
+        let (core, kinetic, thermal) =
+            if -out.tau >= S_FLOOR && (shock.gm1 - out.y[0].exp()) / self.gamma < 0.5 * shock.w2 {
+                let (kinetic, thermal) =
+                    self.vacuum_branch(&shock, refine, &mut nodes, &mut steps, &out)?;
+                (Core::Vacuum, kinetic, thermal)
+            } else {
+                (
+                    Core::PowerLaw,
+                    out.y[2] + out.tail[0],
+                    out.y[3] + out.tail[1],
+                )
             };
-            let rhs_q = |q: f64, z: &[f64; 4]| -> [f64; 4] {
-                let (v, w, x) = from_q(q);
-                let l = self.local(z[0], x.ln(), w, v, z[1]);
-                // ds/dq = w / (dV/ds) < 0.
-                let ds = w / l.dv;
-                [ds, l.d_ln_g * ds, -l.kinetic * ds, -l.thermal * ds]
-            };
-            let w_start = (gm1 - y[0].exp()) / gamma;
-            let mut q = -w_start.ln();
-            let mut z = [-tau, y[1], y[2], y[3]];
-            let mut k1 = rhs_q(q, &z);
-            let mut h: f64 = 1e-3;
-            loop {
-                steps += 1;
-                if steps > MAX_STEPS {
-                    return Err(fail("too many steps near the vacuum edge"));
-                }
-                // Keep the nodes as dense in s as in the first branch.
-                let ds_dq = k1[0].abs().max(f64::MIN_POSITIVE);
-                h = h
-                    .min(0.05 * refine)
-                    .min(refine * max_step(z[0]) / ds_dq)
-                    .min(Q_END - q);
-                let (z_new, k7, err) = dormand_prince(&rhs_q, q, &z, &k1, h);
-                if !(err <= 1.0) {
-                    if h < 1e-300 {
-                        return Err(fail("step size underflow near the vacuum edge"));
-                    }
-                    h *= step_factor_after_rejection(err);
-                    continue;
-                }
-                q += h;
-                z = z_new;
-                k1 = k7;
-                h *= step_factor_after_acceptance(err);
-                let (v, w, x) = from_q(q);
-                record(&mut nodes, z[0], &self.local(z[0], x.ln(), w, v, z[1]));
-                if q >= Q_END * (1.0 - 1e-12) {
-                    break;
-                }
-            }
-            kinetic = z[2];
-            thermal = z[3];
-        }
-
+        let fail = |reason| SedovError::Integration {
+            gamma: self.gamma,
+            reason,
+        };
         if !(kinetic.is_finite() && thermal.is_finite() && kinetic + thermal > 0.0) {
             return Err(fail("the energy integral is not finite"));
         }
@@ -595,6 +479,178 @@ impl Similarity {
             thermal,
         })
     }
+
+    /// Branch 1, inward from the shock: independent variable τ = −s,
+    /// unknowns (ln x, ln G, E_kin, E_th), until the energy left inside is
+    /// a small tail of the local power laws, or V heads for 1 (a vacuum
+    /// core), or s reaches its floor.
+    fn shock_branch(
+        &self,
+        shock: &ShockState,
+        refine: f64,
+        nodes: &mut Nodes,
+        steps: &mut usize,
+    ) -> Result<BranchEnd, SedovError> {
+        let gamma = self.gamma;
+        let fail = |reason| SedovError::Integration { gamma, reason };
+        let (gm1, v2, x2, w2, ln_g2) = (shock.gm1, shock.v2, shock.x2, shock.w2, shock.ln_g2);
+        let from_x = |x: f64| ((1.0 + x) / gamma, (gm1 - x) / gamma);
+        let rhs_s = |tau: f64, y: &[f64; 4]| -> [f64; 4] {
+            let s = -tau;
+            let x = y[0].exp();
+            let (v, w) = from_x(x);
+            if !(w > 0.0) {
+                return [f64::NAN; 4];
+            }
+            let l = self.local(s, y[0], w, v, y[1]);
+            [-l.phi, -l.d_ln_g, l.kinetic, l.thermal]
+        };
+        let mut tau = 0.0;
+        let mut y = [x2.ln(), ln_g2, 0.0, 0.0];
+        let mut k1 = rhs_s(tau, &y);
+        let mut h: f64 = 1e-4;
+        nodes.record(shock, 0.0, &self.local(0.0, x2.ln(), w2, v2, ln_g2));
+        let mut tail = [0.0, 0.0];
+        loop {
+            *steps += 1;
+            if *steps > MAX_STEPS {
+                return Err(fail("too many steps"));
+            }
+            h = h.min(refine * max_step(-tau));
+            let (y_new, k7, err) = dormand_prince(&rhs_s, tau, &y, &k1, h);
+            let (v_new, w_new) = from_x(y_new[0].exp());
+            if !(err <= 1.0) || !(w_new > 0.25 * w2) {
+                if h < 1e-300 {
+                    return Err(fail("step size underflow"));
+                }
+                h *= step_factor_after_rejection(err);
+                continue;
+            }
+            tau += h;
+            y = y_new;
+            k1 = k7;
+            h *= step_factor_after_acceptance(err);
+            let s = -tau;
+            let l = self.local(s, y[0], w_new, v_new, y[1]);
+            nodes.record(shock, s, &l);
+            if w_new < 0.5 * w2 {
+                // V is heading for 1: a vacuum core (spherical, γ > 7).
+                break;
+            }
+            // The energy left inside, from the local power laws.
+            let kin_rate = l.d_ln_g + 2.0 * l.d_ln_u + self.j;
+            let th_rate = l.d_ln_p + self.j;
+            if s < S_TABLE && kin_rate > 0.5 && th_rate > 0.5 {
+                let rest = [l.kinetic / kin_rate, l.thermal / th_rate];
+                if rest[0] + rest[1] < TAIL_FRACTION * (y[2] + y[3]) {
+                    tail = rest;
+                    break;
+                }
+            }
+            if s < S_FLOOR {
+                break;
+            }
+        }
+        Ok(BranchEnd { tau, y, tail })
+    }
+
+    /// Branch 2, to the vacuum edge: τ = q = −ln(1 − V), unknowns (s, ln G,
+    /// E_kin, E_th), from where branch 1 ended; the energies inside.
+    fn vacuum_branch(
+        &self,
+        shock: &ShockState,
+        refine: f64,
+        nodes: &mut Nodes,
+        steps: &mut usize,
+        from: &BranchEnd,
+    ) -> Result<(f64, f64), SedovError> {
+        let gamma = self.gamma;
+        let fail = |reason| SedovError::Integration { gamma, reason };
+        let gm1 = shock.gm1;
+        let from_q = |q: f64| {
+            let w = (-q).exp();
+            (1.0 - w, w, gm1 - gamma * w)
+        };
+        let rhs_q = |q: f64, z: &[f64; 4]| -> [f64; 4] {
+            let (v, w, x) = from_q(q);
+            let l = self.local(z[0], x.ln(), w, v, z[1]);
+            // ds/dq = w / (dV/ds) < 0.
+            let ds = w / l.dv;
+            [ds, l.d_ln_g * ds, -l.kinetic * ds, -l.thermal * ds]
+        };
+        let (tau, y) = (from.tau, from.y);
+        let w_start = (gm1 - y[0].exp()) / gamma;
+        let mut q = -w_start.ln();
+        let mut z = [-tau, y[1], y[2], y[3]];
+        let mut k1 = rhs_q(q, &z);
+        let mut h: f64 = 1e-3;
+        loop {
+            *steps += 1;
+            if *steps > MAX_STEPS {
+                return Err(fail("too many steps near the vacuum edge"));
+            }
+            // Keep the nodes as dense in s as in the first branch.
+            let ds_dq = k1[0].abs().max(f64::MIN_POSITIVE);
+            h = h
+                .min(0.05 * refine)
+                .min(refine * max_step(z[0]) / ds_dq)
+                .min(Q_END - q);
+            let (z_new, k7, err) = dormand_prince(&rhs_q, q, &z, &k1, h);
+            if !(err <= 1.0) {
+                if h < 1e-300 {
+                    return Err(fail("step size underflow near the vacuum edge"));
+                }
+                h *= step_factor_after_rejection(err);
+                continue;
+            }
+            q += h;
+            z = z_new;
+            k1 = k7;
+            h *= step_factor_after_acceptance(err);
+            let (v, w, x) = from_q(q);
+            nodes.record(shock, z[0], &self.local(z[0], x.ln(), w, v, z[1]));
+            if q >= Q_END * (1.0 - 1e-12) {
+                break;
+            }
+        }
+        Ok((z[2], z[3]))
+    }
+}
+
+/// The strong-shock state at ξ = 1 in the reduced variables, and the
+/// logarithms of the physical state there that the tabulation is
+/// normalised by.
+struct ShockState {
+    gm1: f64,
+    v2: f64,
+    x2: f64,
+    w2: f64,
+    ln_g2: f64,
+    reference: [f64; 3],
+}
+
+impl ShockState {
+    fn of(gamma: f64) -> Self {
+        let gp1 = gamma + 1.0;
+        let gm1 = gamma - 1.0;
+        let v2 = 2.0 / gp1;
+        let ln_g2 = (gp1 / gm1).ln();
+        Self {
+            gm1,
+            v2,
+            x2: gm1 / gp1,
+            w2: gm1 / gp1,
+            ln_g2,
+            reference: [ln_g2, v2.ln(), (2.0 / gp1).ln()],
+        }
+    }
+}
+
+/// Where branch 1 ended: its τ, its unknowns, and the energy tail inside.
+struct BranchEnd {
+    tau: f64,
+    y: [f64; 4],
+    tail: [f64; 2],
 }
 
 #[derive(Default)]
@@ -604,87 +660,18 @@ struct Nodes {
     slope: Vec<[f64; 3]>,
 }
 
-/// Step-size control of the 5th-order pair, err ~ h⁵: shrink a rejected
-/// step (by a quarter when the error is not even finite)...
-fn step_factor_after_rejection(err: f64) -> f64 {
-    if err.is_finite() {
-        (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
-    } else {
-        0.25
+impl Nodes {
+    /// The state `l` at s, normalised by the shock's.
+    fn record(&mut self, shock: &ShockState, s: f64, l: &Local) {
+        let reference = shock.reference;
+        self.s.push(s);
+        self.value.push([
+            l.ln_g - reference[0],
+            l.ln_u - reference[1],
+            l.ln_p - reference[2],
+        ]);
+        self.slope.push([l.d_ln_g, l.d_ln_u, l.d_ln_p]);
     }
-}
-
-/// ...and let an accepted one grow, at most fivefold.
-fn step_factor_after_acceptance(err: f64) -> f64 {
-    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-}
-
-/// One Dormand–Prince 5(4) step of size `h` from `(t, y)` with `k1 = f(t, y)`:
-/// the 5th-order solution, `f` at its end (for the next step) and the error
-/// estimate scaled by the tolerances (accept when ≤ 1).
-fn dormand_prince<F>(
-    f: &F,
-    t: f64,
-    y: &[f64; 4],
-    k1: &[f64; 4],
-    h: f64,
-) -> ([f64; 4], [f64; 4], f64)
-where
-    F: Fn(f64, &[f64; 4]) -> [f64; 4],
-{
-    let stage = |coef: &[(f64, &[f64; 4])]| -> [f64; 4] {
-        std::array::from_fn(|i| y[i] + h * coef.iter().map(|(c, k)| c * k[i]).sum::<f64>())
-    };
-    let k2 = f(t + h / 5.0, &stage(&[(1.0 / 5.0, k1)]));
-    let k3 = f(
-        t + 3.0 * h / 10.0,
-        &stage(&[(3.0 / 40.0, k1), (9.0 / 40.0, &k2)]),
-    );
-    let k4 = f(
-        t + 4.0 * h / 5.0,
-        &stage(&[(44.0 / 45.0, k1), (-56.0 / 15.0, &k2), (32.0 / 9.0, &k3)]),
-    );
-    let k5 = f(
-        t + 8.0 * h / 9.0,
-        &stage(&[
-            (19372.0 / 6561.0, k1),
-            (-25360.0 / 2187.0, &k2),
-            (64448.0 / 6561.0, &k3),
-            (-212.0 / 729.0, &k4),
-        ]),
-    );
-    let k6 = f(
-        t + h,
-        &stage(&[
-            (9017.0 / 3168.0, k1),
-            (-355.0 / 33.0, &k2),
-            (46732.0 / 5247.0, &k3),
-            (49.0 / 176.0, &k4),
-            (-5103.0 / 18656.0, &k5),
-        ]),
-    );
-    let y_new = stage(&[
-        (35.0 / 384.0, k1),
-        (500.0 / 1113.0, &k3),
-        (125.0 / 192.0, &k4),
-        (-2187.0 / 6784.0, &k5),
-        (11.0 / 84.0, &k6),
-    ]);
-    let k7 = f(t + h, &y_new);
-    let mut err = 0.0_f64;
-    for i in 0..4 {
-        let e = h
-            * (71.0 / 57600.0 * k1[i] - 71.0 / 16695.0 * k3[i] + 71.0 / 1920.0 * k4[i]
-                - 17253.0 / 339200.0 * k5[i]
-                + 22.0 / 525.0 * k6[i]
-                - 1.0 / 40.0 * k7[i]);
-        let scale = ATOL + RTOL * y[i].abs().max(y_new[i].abs());
-        err = err.max((e / scale).abs());
-    }
-    if y_new.iter().chain(k7.iter()).any(|v| !v.is_finite()) {
-        err = f64::NAN;
-    }
-    (y_new, k7, err)
 }
 
 #[cfg(test)]

@@ -1,9 +1,27 @@
-//! What the studies show: plots (plotters, PNG and SVG) and the Markdown report.
+//! What the studies show: each study's figures (plotters, PNG and SVG) and
+//! its section in Markdown, and reports/REPORT.md assembled from the
+//! sections (`page`).
 
-pub mod markdown;
-pub mod pair_ceiling;
+pub mod figures;
+pub mod page;
 pub mod performance;
 pub mod plots;
+pub mod section;
+mod tables;
+
+/// Why a study's report could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A figure could not be drawn or written.
+    #[error(transparent)]
+    Plot(#[from] plots::PlotError),
+    /// results.csv could not be written.
+    #[error(transparent)]
+    Study(#[from] crate::study::StudyError),
+    /// The section could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::WriteError),
+}
 
 use crate::metrics::PowerLawFit;
 use crate::scene::Units;

@@ -2,8 +2,7 @@
 //! whose state is not physical breaks the run, and the step is the minimum
 //! over the particles of the Courant, force, energy and effect criteria.
 
-use super::time_bins::evaluates;
-use super::Solver;
+use super::{evaluates, Solver};
 use crate::effects::{Effect, Fault};
 use crate::particles::CHUNK;
 use rayon::prelude::*;

@@ -2,8 +2,7 @@
 //! together by an effect that adapts h, or at fixed h), the pressure and
 //! sound speed of its material, and the terms of the force pass.
 
-use super::time_bins::evaluates;
-use super::{Breakdown, ForceTerms, Solver, H_GROWTH, MAX_REBUILDS};
+use super::{evaluates, Breakdown, ForceTerms, Solver, H_GROWTH, MAX_REBUILDS};
 use crate::density::{density_sums, DensityState};
 use crate::effects::{Effect, Fault, Smoothing};
 use crate::kernel::SUPPORT;
@@ -24,182 +23,214 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         mirror_sources: &[u32],
         t: Option<f64>,
     ) -> Result<(), Breakdown> {
-        let kernel = self.config.kernel;
         let len = self.particles.len();
         self.density_rate.resize(n, 0.0);
         let placeholder = ForceTerms {
-            kernel: kernel.at(1.0),
+            kernel: self.config.kernel.at(1.0),
             pressure: 0.0,
         };
         self.force_terms.resize(len, placeholder);
         self.outgrown.resize(len, 0.0);
         let mut rebuilds = 0;
         loop {
-            let list = self.neighbors.as_ref().expect("built before the densities");
-            let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
-            let active = self.bins.as_ref().map(|bins| &bins.active[..]);
-            // the time since each particle's latest evaluation
-            let elapsed = |i: usize| match (t, &self.bins) {
-                (None, _) => 0.0,
-                (Some(t), Some(bins)) => t - bins.evaluated_at[i],
-                (Some(t), None) => t - self.rates_time.unwrap_or(t),
-            };
-            let Particles {
-                x,
-                m,
-                e,
-                rho,
-                h,
-                p: pressure,
-                c,
-                omega,
-                material,
-                ..
-            } = &mut self.particles;
-            let (x, m, e, material) = (&*x, &*m, &*e, &*material);
-            let status = (
-                &mut h[..n],
-                &mut rho[..n],
-                &mut omega[..n],
-                &mut pressure[..n],
-                &mut c[..n],
-                &mut self.force_terms[..n],
-                &mut self.outgrown[..n],
-            )
-                .into_par_iter()
-                .enumerate()
-                .with_min_len(CHUNK)
-                .map(|(i, (h, rho, omega, p, c, terms, outgrown))| {
-                    if !evaluates(active, i) {
-                        *outgrown = 0.0;
-                        return DensityStatus::default();
-                    }
-                    let mut tried: f64 = 0.0;
-                    let mut sums = |h: f64| {
-                        if SUPPORT * h > list.radius(i) {
-                            tried = tried.max(h);
-                        }
-                        let masses = list.row(i, x, &config.domain).map(|(j, _, r)| (m[j], r));
-                        density_sums(&kernel, m[i], masses, h)
-                    };
-                    // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at set-up)
-                    let carried = if *rho > 0.0 {
-                        *h * (-elapsed(i) * density_rate[i] / (D as f64 * *rho)).exp()
-                    } else {
-                        *h
-                    };
-                    let solution =
-                        match effects.solve_smoothing::<D>(m[i], config.eta, carried, &mut sums) {
-                            Smoothing::Fixed => {
-                                let (rho, _) = sums(*h);
-                                let state = DensityState {
-                                    h: *h,
-                                    rho,
-                                    omega: 1.0,
-                                };
-                                Smoothing::Solved(state, 0)
-                            }
-                            solved => solved,
-                        };
-                    *outgrown = tried;
-                    match solution {
-                        _ if tried > 0.0 => DensityStatus::OUTGROWN,
-                        Smoothing::Solved(state, iterations) => {
-                            (*h, *rho, *omega) = (state.h, state.rho, state.omega);
-                            let eos;
-                            (eos, *terms) =
-                                ForceTerms::of(config, effects, i, material[i], state, e[i]);
-                            (*p, *c) = (eos.p, eos.c);
-                            DensityStatus {
-                                iterations,
-                                // an EOS that found no state (e.g. no phase
-                                // equilibrium) stops the run here, before the
-                                // NaN spreads to the neighbours' rates
-                                no_pressure: eos.p.is_nan().then_some(i),
-                                ..DensityStatus::default()
-                            }
-                        }
-                        Smoothing::Unsettled | Smoothing::Fixed => DensityStatus {
-                            unsettled: Some(i),
-                            ..DensityStatus::default()
-                        },
-                    }
-                })
-                .reduce(DensityStatus::default, DensityStatus::merge);
+            let status = self.density_sweep(n, t);
             self.effects.record_smoothing(status.iterations as u64);
-            // A mirror needs its source's h covered.
-            let mut any_outgrown = status.any_outgrown;
-            for (k, &source) in mirror_sources.iter().enumerate() {
-                let s = source as usize;
-                let h = self.particles.h[s].max(self.outgrown[s]);
-                self.outgrown[n + k] = if SUPPORT * h > list.radius(n + k) {
-                    any_outgrown = true;
-                    h
-                } else {
-                    0.0
-                };
-            }
-            if !any_outgrown {
-                return match (status.unsettled, status.no_pressure) {
-                    (Some(i), _) => Err(self.breakdown(
-                        i,
-                        Fault {
-                            quantity: "h",
-                            value: self.particles.h[i],
-                            reason: "smoothing length iteration did not converge",
-                        },
-                    )),
-                    (None, Some(i)) => {
-                        let p = self.particles.p[i];
-                        let material = self.particles.material[i] as usize;
-                        Err(self.breakdown(
-                            i,
-                            Fault {
-                                quantity: "p",
-                                value: p,
-                                reason: self.config.materials.pressure_fault(material, p),
-                            },
-                        ))
-                    }
-                    (None, None) => Ok(()),
-                };
+            let mirror_outgrown = self.mirrors_outgrown(n, mirror_sources);
+            if !(status.any_outgrown || mirror_outgrown) {
+                return self.density_faults(&status);
             }
             rebuilds += 1;
-            // Outgrown particles need their tried h covered, the rest their
-            // own (a mirror its source's, which this pass may have changed).
-            let source = |i: usize| match i.checked_sub(n) {
-                Some(k) => mirror_sources[k] as usize,
-                None => i,
-            };
-            if rebuilds > MAX_REBUILDS {
-                let i = self
-                    .outgrown
-                    .iter()
-                    .position(|&h| h > 0.0)
-                    .expect("some particle outgrew");
-                return Err(self.breakdown(
-                    source(i),
-                    Fault {
-                        quantity: "h",
-                        value: self.outgrown[i],
-                        reason: "smoothing length keeps outgrowing its neighbour list",
+            self.widen_neighbors(n, mirror_sources, rebuilds)?;
+        }
+    }
+
+    /// One sweep of density solves over the evaluated particles of the
+    /// first `n`, at time `t`: each h, ρ, Ω, p, c and force terms, and the
+    /// h each tried beyond its row (`outgrown`).
+    fn density_sweep(&mut self, n: usize, t: Option<f64>) -> DensityStatus {
+        let kernel = self.config.kernel;
+        let list = self.neighbors.as_ref().expect("built before the densities");
+        let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
+        let active = self.bins.as_ref().map(|bins| &bins.active[..]);
+        // the time since each particle's latest evaluation
+        let elapsed = |i: usize| match (t, &self.bins) {
+            (None, _) => 0.0,
+            (Some(t), Some(bins)) => t - bins.evaluated_at[i],
+            (Some(t), None) => t - self.rates_time.unwrap_or(t),
+        };
+        let Particles {
+            x,
+            m,
+            e,
+            rho,
+            h,
+            p: pressure,
+            c,
+            omega,
+            material,
+            ..
+        } = &mut self.particles;
+        let (x, m, e, material) = (&*x, &*m, &*e, &*material);
+        (
+            &mut h[..n],
+            &mut rho[..n],
+            &mut omega[..n],
+            &mut pressure[..n],
+            &mut c[..n],
+            &mut self.force_terms[..n],
+            &mut self.outgrown[..n],
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .map(|(i, (h, rho, omega, p, c, terms, outgrown))| {
+                if !evaluates(active, i) {
+                    *outgrown = 0.0;
+                    return DensityStatus::default();
+                }
+                let mut tried: f64 = 0.0;
+                let mut sums = |h: f64| {
+                    if SUPPORT * h > list.radius(i) {
+                        tried = tried.max(h);
+                    }
+                    let masses = list.row(i, x, &config.domain).map(|(j, _, r)| (m[j], r));
+                    density_sums(&kernel, m[i], masses, h)
+                };
+                // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at set-up)
+                let carried = if *rho > 0.0 {
+                    *h * (-elapsed(i) * density_rate[i] / (D as f64 * *rho)).exp()
+                } else {
+                    *h
+                };
+                let solution =
+                    match effects.solve_smoothing::<D>(m[i], config.eta, carried, &mut sums) {
+                        Smoothing::Fixed => {
+                            let (rho, _) = sums(*h);
+                            let state = DensityState {
+                                h: *h,
+                                rho,
+                                omega: 1.0,
+                            };
+                            Smoothing::Solved(state, 0)
+                        }
+                        solved => solved,
+                    };
+                *outgrown = tried;
+                match solution {
+                    _ if tried > 0.0 => DensityStatus::OUTGROWN,
+                    Smoothing::Solved(state, iterations) => {
+                        (*h, *rho, *omega) = (state.h, state.rho, state.omega);
+                        let eos;
+                        (eos, *terms) =
+                            ForceTerms::of(config, effects, i, material[i], state, e[i]);
+                        (*p, *c) = (eos.p, eos.c);
+                        DensityStatus {
+                            iterations,
+                            // an EOS that found no state (e.g. no phase
+                            // equilibrium) stops the run here, before the
+                            // NaN spreads to the neighbours' rates
+                            no_pressure: eos.p.is_nan().then_some(i),
+                            ..DensityStatus::default()
+                        }
+                    }
+                    Smoothing::Unsettled | Smoothing::Fixed => DensityStatus {
+                        unsettled: Some(i),
+                        ..DensityStatus::default()
                     },
-                ));
+                }
+            })
+            .reduce(DensityStatus::default, DensityStatus::merge)
+    }
+
+    /// Whether a mirror (of `mirror_sources`, after the first `n`) needs its
+    /// source's h covered beyond its row; marks it in `outgrown`.
+    fn mirrors_outgrown(&mut self, n: usize, mirror_sources: &[u32]) -> bool {
+        let list = self.neighbors.as_ref().expect("built before the densities");
+        let mut any = false;
+        for (k, &source) in mirror_sources.iter().enumerate() {
+            let s = source as usize;
+            let h = self.particles.h[s].max(self.outgrown[s]);
+            self.outgrown[n + k] = if SUPPORT * h > list.radius(n + k) {
+                any = true;
+                h
+            } else {
+                0.0
+            };
+        }
+        any
+    }
+
+    /// The first particle whose h did not settle, else the first whose EOS
+    /// gave no pressure, as the run's breakdown.
+    fn density_faults(&self, status: &DensityStatus) -> Result<(), Breakdown> {
+        match (status.unsettled, status.no_pressure) {
+            (Some(i), _) => Err(self.breakdown(
+                i,
+                Fault {
+                    quantity: "h",
+                    value: self.particles.h[i],
+                    reason: "smoothing length iteration did not converge",
+                },
+            )),
+            (None, Some(i)) => {
+                let p = self.particles.p[i];
+                let material = self.particles.material[i] as usize;
+                Err(self.breakdown(
+                    i,
+                    Fault {
+                        quantity: "p",
+                        value: p,
+                        reason: self.config.materials.pressure_fault(material, p),
+                    },
+                ))
             }
-            let h = &self.particles.h;
-            let h_covered = self
+            (None, None) => Ok(()),
+        }
+    }
+
+    /// Rebuilds the list wide enough for the h each outgrown particle tried
+    /// (the rest their own, a mirror its source's, which the sweep may have
+    /// changed), the `rebuilds`-th time in this evaluation; too many stop
+    /// the run.
+    fn widen_neighbors(
+        &mut self,
+        n: usize,
+        mirror_sources: &[u32],
+        rebuilds: usize,
+    ) -> Result<(), Breakdown> {
+        let source = |i: usize| match i.checked_sub(n) {
+            Some(k) => mirror_sources[k] as usize,
+            None => i,
+        };
+        if rebuilds > MAX_REBUILDS {
+            let i = self
                 .outgrown
                 .iter()
-                .enumerate()
-                .map(|(i, &tried)| tried.max(h[source(i)]))
-                .collect();
-            let started = Instant::now();
-            self.rebuild_neighbors(h_covered);
-            let seconds = started.elapsed().as_secs_f64();
-            // counted as neighbour time, not density time
-            self.timings.neighbors += seconds;
-            self.timings.density -= seconds;
+                .position(|&h| h > 0.0)
+                .expect("some particle outgrew");
+            return Err(self.breakdown(
+                source(i),
+                Fault {
+                    quantity: "h",
+                    value: self.outgrown[i],
+                    reason: "smoothing length keeps outgrowing its neighbour list",
+                },
+            ));
         }
+        let h = &self.particles.h;
+        let h_covered = self
+            .outgrown
+            .iter()
+            .enumerate()
+            .map(|(i, &tried)| tried.max(h[source(i)]))
+            .collect();
+        let started = Instant::now();
+        self.rebuild_neighbors(h_covered);
+        let seconds = started.elapsed().as_secs_f64();
+        // counted as neighbour time, not density time
+        self.timings.neighbors += seconds;
+        self.timings.density -= seconds;
+        Ok(())
     }
 
     /// A fresh neighbour list at the current positions that covers

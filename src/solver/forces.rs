@@ -1,12 +1,8 @@
 //! The force pass: accelerations, energy rates and signal speeds of grad-h
 //! SPH, each pair's pressure terms and whatever the effects add to them.
 
-use super::time_bins::evaluates;
-use super::{ForceTerms, Solver};
-use crate::domain::Domain;
+use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
-use crate::kernel::SUPPORT;
-use crate::neighbor_list::NeighborList;
 use crate::particles::CHUNK;
 use crate::space::Vector;
 use rayon::prelude::*;
@@ -53,7 +49,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     let mut compression = 0.0;
                     let mut signal = c_i;
                     let mut wall = Vector::zero();
-                    for (j, dx, r) in interacting(list, &p.x, &p.h, domain, i) {
+                    for (j, dx, r) in list.interacting(i, &p.x, &p.h, domain) {
                         if r == 0.0 {
                             continue;
                         }
@@ -106,17 +102,4 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             }
         }
     }
-}
-
-/// The particles j that interact with i, r < 2 max(h_i, h_j), with x_i − x_j and r.
-pub(super) fn interacting<'a, const D: usize>(
-    list: &'a NeighborList<D>,
-    x: &'a [Vector<D>],
-    h: &'a [f64],
-    domain: &'a Domain<D>,
-    i: usize,
-) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
-    let h_i = h[i];
-    list.row(i, x, domain)
-        .filter(move |&(j, _, r)| r < SUPPORT * h_i.max(h[j]))
 }

@@ -623,6 +623,13 @@ fn close_steps<const D: usize>(
         .sum()
 }
 
+/// Whether the evaluation under way evaluates particle i: every particle
+/// with a global step (`active` is `None`).
+#[inline]
+fn evaluates(active: Option<&[bool]>, i: usize) -> bool {
+    active.is_none_or(|active| active[i])
+}
+
 /// A pass of the rate evaluation, for [`Solver::rerun`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pass {

@@ -4,8 +4,7 @@
 //! are checked net of them. None of it runs for a set of effects without a
 //! source.
 
-use super::time_bins::evaluates;
-use super::Solver;
+use super::{evaluates, Solver};
 use crate::effects::{Effect, Source};
 use crate::particles::CHUNK;
 use crate::space::Vector;

@@ -22,7 +22,6 @@
 //! only the particle's own state and its neighbours' levels (maxima), so
 //! the steps do not depend on the thread count.
 
-use super::forces::interacting;
 use super::sources::Kick;
 use super::{close_steps, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
@@ -174,7 +173,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 }
                 let allowed = self.allowed_step(i);
                 let own = bins.level_for(allowed).ok_or(allowed)?;
-                let neighbours = interacting(list, &p.x, &p.h, domain, i)
+                let neighbours = list
+                    .interacting(i, &p.x, &p.h, domain)
                     .map(|(j, _, _)| neighbour_level(j).saturating_sub(LEVEL_GAP))
                     .max()
                     .unwrap_or(0);
@@ -343,7 +343,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .filter(|&i| bins.active[i])
             .for_each(|i| {
                 let least = bins.level[i].saturating_sub(LEVEL_GAP);
-                for (j, _, _) in interacting(list, &p.x, &p.h, &domain, i) {
+                for (j, _, _) in list.interacting(i, &p.x, &p.h, &domain) {
                     bins.required[j].fetch_max(least, Ordering::Relaxed);
                 }
             });
@@ -446,11 +446,4 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 (*pressure, *c, *terms) = (eos.p, eos.c, force_terms);
             });
     }
-}
-
-/// Whether the evaluation under way evaluates particle i: every particle
-/// with a global step (`active` is `None`).
-#[inline]
-pub(super) fn evaluates(active: Option<&[bool]>, i: usize) -> bool {
-    active.is_none_or(|active| active[i])
 }

@@ -6,7 +6,7 @@
 //!
 //! `cargo bench --bench pairs` (add `-- --quick` for a short run).
 
-use blastsph::report::pair_ceiling::{interacting_pairs, PairProblem, Rates};
+use blastsph::bench::pair_ceiling::{interacting_pairs, PairProblem, Rates};
 use blastsph::scene::Scene;
 use blastsph::simulation;
 use blastsph::solver::Pass;

@@ -343,123 +343,141 @@ impl Mechanism {
                 format!("must be positive and finite (got {})", self.gas_constant),
             );
         }
-        for (k, species) in self.species.iter().enumerate() {
-            let key = |field: &str| format!("species[{k}].{field}");
-            let identifier = |c: char| c.is_ascii_alphanumeric() || c == '_';
-            if species.name.is_empty() || !species.name.chars().all(identifier) {
-                return fail(
-                    key("name"),
-                    format!(
-                        "`{}` must be letters, digits and underscores (a column name)",
-                        species.name
-                    ),
-                );
-            }
-            if RESERVED.contains(&species.name.as_str()) {
-                return fail(
-                    key("name"),
-                    format!("`{}` is the name of a particle column", species.name),
-                );
-            }
-            if self.species[..k].iter().any(|s| s.name == species.name) {
-                return fail(key("name"), format!("`{}` is named twice", species.name));
-            }
-            if !(species.molar_mass > 0.0 && species.molar_mass.is_finite()) {
-                return fail(
-                    key("molar_mass"),
-                    format!("must be positive and finite (got {})", species.molar_mass),
-                );
-            }
-            if let Some(cv) = species.cv {
-                if !(cv > 0.0 && cv.is_finite()) {
-                    return fail(key("cv"), format!("must be positive and finite (got {cv})"));
-                }
-            }
-            if !species.energy.is_finite() {
-                return fail(
-                    key("energy"),
-                    format!("must be finite (got {})", species.energy),
-                );
-            }
+        for k in 0..self.species.len() {
+            self.validate_species(k)?;
         }
         if self.reactions.is_empty() {
             return fail("reactions".into(), "at least one reaction is needed".into());
         }
-        for (r, reaction) in self.reactions.iter().enumerate() {
-            let key = |field: &str| format!("reactions[{r}].{field}");
-            reaction
-                .rate
-                .validate()
-                .map_err(|(field, reason)| (key(&format!("rate.{field}")), reason))?;
-            let mut mass = [0.0; 2];
-            for (side, (field, terms)) in [
-                ("reactants", &reaction.reactants),
-                ("products", &reaction.products),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                if terms.is_empty() {
-                    return fail(key(field), "must name at least one species".into());
-                }
-                for (name, &coefficient) in terms {
-                    let Some(id) = self.species_id(name) else {
-                        return fail(
-                            key(&format!("{field}.{name}")),
-                            format!("unknown species `{name}`"),
-                        );
-                    };
-                    if !(coefficient > 0.0 && coefficient.is_finite()) {
-                        return fail(
-                            key(&format!("{field}.{name}")),
-                            format!(
-                                "a stoichiometric coefficient must be positive (got {coefficient})"
-                            ),
-                        );
-                    }
-                    mass[side] += coefficient * self.species[id].molar_mass;
-                }
+        for r in 0..self.reactions.len() {
+            self.validate_reaction(r)?;
+        }
+        Ok(())
+    }
+
+    /// The first rule species k breaks, as (key, reason).
+    fn validate_species(&self, k: usize) -> Result<(), (String, String)> {
+        let fail = |key: String, reason: String| Err((key, reason));
+        let species = &self.species[k];
+        let key = |field: &str| format!("species[{k}].{field}");
+        let identifier = |c: char| c.is_ascii_alphanumeric() || c == '_';
+        if species.name.is_empty() || !species.name.chars().all(identifier) {
+            return fail(
+                key("name"),
+                format!(
+                    "`{}` must be letters, digits and underscores (a column name)",
+                    species.name
+                ),
+            );
+        }
+        if RESERVED.contains(&species.name.as_str()) {
+            return fail(
+                key("name"),
+                format!("`{}` is the name of a particle column", species.name),
+            );
+        }
+        if self.species[..k].iter().any(|s| s.name == species.name) {
+            return fail(key("name"), format!("`{}` is named twice", species.name));
+        }
+        if !(species.molar_mass > 0.0 && species.molar_mass.is_finite()) {
+            return fail(
+                key("molar_mass"),
+                format!("must be positive and finite (got {})", species.molar_mass),
+            );
+        }
+        if let Some(cv) = species.cv {
+            if !(cv > 0.0 && cv.is_finite()) {
+                return fail(key("cv"), format!("must be positive and finite (got {cv})"));
             }
-            if (mass[0] - mass[1]).abs() > 1e-9 * mass[0].max(mass[1]) {
-                return fail(
-                    key("products"),
-                    format!(
-                        "does not conserve mass: the reactants weigh {} and the products {} (Σ ν W)",
-                        mass[0], mass[1]
-                    ),
-                );
+        }
+        if !species.energy.is_finite() {
+            return fail(
+                key("energy"),
+                format!("must be finite (got {})", species.energy),
+            );
+        }
+        Ok(())
+    }
+
+    /// The first rule reaction r breaks, as (key, reason): a valid rate,
+    /// known species with positive coefficients, mass conserved, and a
+    /// one-step law alone in a two-species mechanism.
+    fn validate_reaction(&self, r: usize) -> Result<(), (String, String)> {
+        let fail = |key: String, reason: String| Err((key, reason));
+        let reaction = &self.reactions[r];
+        let key = |field: &str| format!("reactions[{r}].{field}");
+        reaction
+            .rate
+            .validate()
+            .map_err(|(field, reason)| (key(&format!("rate.{field}")), reason))?;
+        let mut mass = [0.0; 2];
+        for (side, (field, terms)) in [
+            ("reactants", &reaction.reactants),
+            ("products", &reaction.products),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if terms.is_empty() {
+                return fail(key(field), "must name at least one species".into());
             }
-            if reaction.rate.is_one_step() {
-                if self.species.len() != 2 {
+            for (name, &coefficient) in terms {
+                let Some(id) = self.species_id(name) else {
                     return fail(
-                        "species".into(),
-                        "a one-step law's mechanism has two species, the reactant and the product"
-                            .into(),
+                        key(&format!("{field}.{name}")),
+                        format!("unknown species `{name}`"),
                     );
-                }
-                if self.reactions.len() != 1 {
-                    return fail(
-                        key("rate.law"),
-                        "a one-step law drives the only reaction of its mechanism (use `mass_action` for several)".into(),
-                    );
-                }
-                let single = |terms: &BTreeMap<String, f64>| {
-                    terms.len() == 1 && terms.values().all(|&c| c == 1.0)
                 };
-                if !(single(&reaction.reactants) && single(&reaction.products))
-                    || reaction.reactants.keys().eq(reaction.products.keys())
-                {
+                if !(coefficient > 0.0 && coefficient.is_finite()) {
                     return fail(
-                        key("reactants"),
-                        "a one-step law turns one species into another, one to one".into(),
+                        key(&format!("{field}.{name}")),
+                        format!(
+                            "a stoichiometric coefficient must be positive (got {coefficient})"
+                        ),
                     );
                 }
-            } else if let Some(k) = self.species.iter().position(|s| s.cv.is_none()) {
+                mass[side] += coefficient * self.species[id].molar_mass;
+            }
+        }
+        if (mass[0] - mass[1]).abs() > 1e-9 * mass[0].max(mass[1]) {
+            return fail(
+                key("products"),
+                format!(
+                    "does not conserve mass: the reactants weigh {} and the products {} (Σ ν W)",
+                    mass[0], mass[1]
+                ),
+            );
+        }
+        if reaction.rate.is_one_step() {
+            if self.species.len() != 2 {
                 return fail(
-                    format!("species[{k}].cv"),
-                    "a mass-action mechanism needs every species' cv (its temperature)".into(),
+                    "species".into(),
+                    "a one-step law's mechanism has two species, the reactant and the product"
+                        .into(),
                 );
             }
+            if self.reactions.len() != 1 {
+                return fail(
+                    key("rate.law"),
+                    "a one-step law drives the only reaction of its mechanism (use `mass_action` for several)".into(),
+                );
+            }
+            let single = |terms: &BTreeMap<String, f64>| {
+                terms.len() == 1 && terms.values().all(|&c| c == 1.0)
+            };
+            if !(single(&reaction.reactants) && single(&reaction.products))
+                || reaction.reactants.keys().eq(reaction.products.keys())
+            {
+                return fail(
+                    key("reactants"),
+                    "a one-step law turns one species into another, one to one".into(),
+                );
+            }
+        } else if let Some(k) = self.species.iter().position(|s| s.cv.is_none()) {
+            return fail(
+                format!("species[{k}].cv"),
+                "a mass-action mechanism needs every species' cv (its temperature)".into(),
+            );
         }
         Ok(())
     }

@@ -1,0 +1,207 @@
+//! The driver's jobs over many studies: the main job (every study's sweep
+//! at a tier, each published into `reports/<study>/`, the performance
+//! section, then `reports/REPORT.md`) and the report assembled from
+//! finished cases. The command line (`bin/study.rs`) parses and shows
+//! progress; what a job does is here.
+
+use crate::bench::{self, BenchError, Performance};
+use crate::io::{self, WriteError};
+use crate::report::page::{self, Published, Section, SummaryRow};
+use crate::report::ReportError;
+use crate::simulation::CODE_HASH;
+use crate::study::{self, Progress, Study, StudyError, StudyOutcome, SweepOptions, Tier};
+use std::path::{Path, PathBuf};
+
+/// Where the main job keeps the performance section's measurements, for
+/// later reports to show them again.
+pub const PERFORMANCE_FILE: &str = "reports/performance.json";
+
+/// Where the report is written.
+pub const REPORT_FILE: &str = "reports/REPORT.md";
+
+/// The folders the main job's studies are found in, in the report's order.
+const STUDY_FOLDERS: [&str; 2] = ["studies", "studies/hard"];
+
+/// Why a job could not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    /// A study could not be loaded, run or assembled.
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    /// A study's figures, results or section could not be written.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// A file could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The performance could not be measured.
+    #[error(transparent)]
+    Bench(#[from] BenchError),
+    /// A folder of study files could not be listed.
+    #[error("{folder}/: cannot list the study files: {cause}")]
+    Folder {
+        /// The folder.
+        folder: String,
+        /// Why.
+        cause: std::io::Error,
+    },
+    /// Some studies' cases are not finished (`report` runs nothing).
+    #[error("{}", .0.join("\n"))]
+    Unfinished(Vec<String>),
+}
+
+/// How a job runs its studies.
+pub struct JobOptions<'a> {
+    /// How far each sweep goes.
+    pub tier: Tier,
+    /// Worker threads (`None`: one per core).
+    pub threads: Option<usize>,
+    /// Whether cases write VTK snapshots.
+    pub vtk: bool,
+    /// The revision the figures and sections are labelled with.
+    pub revision: &'a str,
+    /// Called while a case runs and when it is done.
+    pub progress: &'a (dyn Fn(Progress) + Sync),
+}
+
+/// Every study the main job runs, in order: `studies/*.study.toml`, then
+/// the hard-case suite in `studies/hard/`.
+pub fn main_job_studies() -> Result<Vec<Study>, JobError> {
+    let mut files = Vec::new();
+    for folder in STUDY_FOLDERS {
+        let listed = std::fs::read_dir(folder).map_err(|cause| JobError::Folder {
+            folder: folder.to_string(),
+            cause,
+        })?;
+        let mut found: Vec<PathBuf> = listed
+            .filter_map(|entry| entry.ok().map(|e| e.path()))
+            .filter(|path| path.to_string_lossy().ends_with(".study.toml"))
+            .collect();
+        found.sort();
+        files.extend(found);
+    }
+    Ok(files
+        .iter()
+        .map(|path| Study::load(path))
+        .collect::<Result<Vec<_>, _>>()?)
+}
+
+/// `reports/<study>`: its results, figures, section and cases.
+pub fn study_folder(study: &Study) -> PathBuf {
+    Path::new("reports").join(&study.spec.name)
+}
+
+/// A study's sweep into its folder, then published there (unless a higher
+/// tier's section is kept).
+pub fn sweep(study: &Study, options: &JobOptions) -> Result<(StudyOutcome, Published), JobError> {
+    let sweep = SweepOptions {
+        tier: options.tier,
+        out: study_folder(study),
+        threads: options.threads,
+        vtk: options.vtk,
+        progress: options.progress,
+    };
+    let outcome = study::sweep(study, &sweep)?;
+    let published = page::publish(&sweep.out, study, &outcome, options.revision)?;
+    Ok((outcome, published))
+}
+
+/// What the main job did: each study's outcome and how it was published.
+pub struct MainJob {
+    /// Each study's sweep, in order.
+    pub outcomes: Vec<StudyOutcome>,
+    /// Each study's folder after the sweep: written, or a higher tier's kept.
+    pub published: Vec<Published>,
+}
+
+impl MainJob {
+    /// The summary table's rows of the sweeps this job ran.
+    pub fn rows(&self, revision: &str) -> Vec<SummaryRow> {
+        self.outcomes
+            .iter()
+            .map(|outcome| SummaryRow::of(outcome, revision))
+            .collect()
+    }
+}
+
+/// The main job: every study's sweep at the tier, the performance section
+/// (measured by `study bench` runs of `exe` at the quick and full tiers,
+/// else the one measured last), then REPORT.md from every study's section.
+pub fn main_job(exe: &Path, options: &JobOptions) -> Result<MainJob, JobError> {
+    let studies = main_job_studies()?;
+    let (mut outcomes, mut published) = (Vec::new(), Vec::new());
+    for study in &studies {
+        let (outcome, kept) = sweep(study, options)?;
+        outcomes.push(outcome);
+        published.push(kept);
+    }
+    let kept = read_performance().filter(|p| p.tier > options.tier && p.code_hash == CODE_HASH);
+    let performance = match (kept, options.tier) {
+        (Some(kept), _) => Some(kept),
+        (None, Tier::Smoke) => read_performance(),
+        (None, tier) => {
+            let measured = bench::measure(exe, &outcomes, tier, options.revision)?;
+            io::write_json(Path::new(PERFORMANCE_FILE), &measured)?;
+            Some(measured)
+        }
+    };
+    write_report(&studies, performance.as_ref())?;
+    Ok(MainJob {
+        outcomes,
+        published,
+    })
+}
+
+/// The performance the main job measured last, if any.
+pub fn read_performance() -> Option<Performance> {
+    let text = std::fs::read_to_string(PERFORMANCE_FILE).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// REPORT.md from the sections of `studies` (those that have one) and the
+/// performance section.
+pub fn write_report(studies: &[Study], performance: Option<&Performance>) -> Result<(), JobError> {
+    let sections: Vec<Section> = studies
+        .iter()
+        .filter_map(|study| page::read_section(&study_folder(study)))
+        .collect();
+    let text = page::page(&sections, performance);
+    io::write_atomic(Path::new(REPORT_FILE), text.as_bytes())?;
+    Ok(())
+}
+
+/// Each study assembled from its finished cases at the tier (running none)
+/// and published; names every case that is not finished.
+pub fn rebuild(
+    studies: &[Study],
+    tier: Tier,
+    revision: &str,
+) -> Result<Vec<StudyOutcome>, JobError> {
+    let (mut outcomes, mut unfinished) = (Vec::new(), Vec::new());
+    for study in studies {
+        let options = SweepOptions {
+            tier,
+            out: study_folder(study),
+            threads: None,
+            vtk: false,
+            progress: &|_| {},
+        };
+        match study::report(study, &options) {
+            Ok(outcome) => {
+                page::publish(&options.out, study, &outcome, revision)?;
+                outcomes.push(outcome);
+            }
+            Err(error @ StudyError::Unfinished { .. }) => unfinished.push(error.to_string()),
+            Err(error) => return Err(error.into()),
+        }
+    }
+    if !unfinished.is_empty() {
+        return Err(JobError::Unfinished(unfinished));
+    }
+    Ok(outcomes)
+}
+
+/// Refuses the first outcome whose gate fails.
+pub fn enforce_gates(outcomes: &[StudyOutcome]) -> Result<(), StudyError> {
+    outcomes.iter().try_for_each(study::enforce_gate)
+}

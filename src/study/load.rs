@@ -1,0 +1,368 @@
+//! Reading a study file and checking every variant's scene at every count
+//! before anything runs.
+
+use super::spec::{Axis, Point, StudySpec, Tier, VariantSpec};
+use super::{Quantity, Study, StudyError, Variant};
+use crate::scene::{check_name, Scene};
+use crate::simulation::{self};
+use std::path::{Path, PathBuf};
+
+impl Study {
+    /// Reads the study file and checks every variant's scene before anything runs.
+    pub fn load(path: &Path) -> Result<Self, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|cause| StudyError::Unreadable {
+            path: path.to_path_buf(),
+            cause,
+        })?;
+        let fail = |(key, reason): (String, String)| StudyError::Key {
+            path: path.to_path_buf(),
+            key,
+            reason,
+        };
+        let spec: StudySpec = serde_path_to_error::deserialize(toml::Deserializer::new(&text))
+            .map_err(|e| {
+                let key = e.path().to_string();
+                fail((key, e.into_inner().to_string().trim_end().to_string()))
+            })?;
+        validate_spec(&spec).map_err(fail)?;
+        let variants = variants(&spec, path).map_err(fail)?;
+        validate_variants(&spec, &variants).map_err(fail)?;
+        Ok(Self {
+            spec,
+            file: path.to_path_buf(),
+            variants,
+        })
+    }
+
+    /// The cases a variant runs in the sweep of `tier`, in the study file's order.
+    pub fn points(&self, variant: &Variant, tier: Tier) -> Vec<Point> {
+        match self.spec.axis() {
+            Axis::Particles => {
+                let counts = match (tier, &variant.counts) {
+                    (Tier::Full, Some(counts)) => counts,
+                    _ => self.spec.counts(tier),
+                };
+                counts.iter().map(|&n| Point::Particles(n)).collect()
+            }
+            Axis::Tolerance => {
+                let list = self.spec.tolerances(tier);
+                list.iter().map(|&t| Point::Tolerance(t)).collect()
+            }
+        }
+    }
+}
+
+/// The fewest particles a case of a sweep may have.
+const MIN_COUNT: usize = 2;
+
+/// A list of particle counts is non-empty, each at least `MIN_COUNT`,
+/// and each given once.
+fn check_counts(counts: &[usize]) -> Result<(), String> {
+    if counts.is_empty() {
+        return Err("the particle list is empty".into());
+    }
+    if let Some(n) = counts.iter().find(|&&n| n < MIN_COUNT) {
+        return Err(format!(
+            "particle counts must be at least {MIN_COUNT} (got {n})"
+        ));
+    }
+    if let Some((k, n)) = counts
+        .iter()
+        .enumerate()
+        .find(|(k, n)| counts[..*k].contains(n))
+    {
+        return Err(format!("the count {n} is given twice (entry {k})"));
+    }
+    Ok(())
+}
+
+/// The scene is valid at every count of the list (a deposit or an analysis
+/// window may cover too few particles at one, memory not suffice at another).
+fn check_scene_at_counts(scene: &Scene, file: &Path, counts: &[usize]) -> Result<(), String> {
+    for &count in counts {
+        let mut scene = scene.clone();
+        scene.set_particle_count(count);
+        simulation::check_scene(&scene, file).map_err(|e| format!("N={count}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// The scene with the variant's keys set, validated like a scene file.
+fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Result<Scene, String> {
+    let mut value = toml::Value::try_from(base).map_err(|e| e.to_string())?;
+    for (key, new) in &variant.set {
+        let mut slot = &mut value;
+        // an array's entries by index: `materials.0.eos.gamma`
+        for part in key.split('.') {
+            let entry = match (part.parse::<usize>(), slot.is_array()) {
+                (Ok(index), true) => slot.get_mut(index),
+                _ => slot.get_mut(part),
+            };
+            slot = entry.ok_or_else(|| {
+                format!("variant `{}`: the scene has no key `{key}`", variant.name)
+            })?;
+        }
+        *slot = new.clone();
+    }
+    // from the value, not a rewritten text: its line numbers would be of the rewrite
+    Scene::from_value(value, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
+}
+
+/// The first rule the study file breaks on its own, as (key, reason).
+fn validate_spec(spec: &StudySpec) -> Result<(), (String, String)> {
+    let fail = |key: &str, reason: String| Err((key.to_string(), reason));
+    check_name(&spec.name).map_err(|reason| ("name".to_string(), reason))?;
+    validate_points(spec)?;
+    if spec.quantities.is_empty() {
+        return fail("quantities", "name at least one of rho, v, p, y".into());
+    }
+    for (k, peer) in spec.peer_errors.iter().enumerate() {
+        peer.validate(&spec.quantities)
+            .map_err(|(key, reason)| (format!("peer_errors[{k}].{key}"), reason))?;
+    }
+    validate_thresholds(spec)?;
+    if let Some(scan) = &spec.scan {
+        if spec.variants.is_empty() {
+            return fail("scan", "scans the variants: name at least one".into());
+        }
+        if scan.values.is_empty() || scan.values.iter().any(|v| !v.is_finite()) {
+            return fail("scan.values", "needs one or more finite values".into());
+        }
+    }
+    for (k, variant) in spec.variants.iter().enumerate() {
+        let key = format!("variants[{k}].name");
+        check_name(&variant.name).map_err(|reason| (key.clone(), reason))?;
+        if spec.variants[..k].iter().any(|v| v.name == variant.name) {
+            return fail(
+                &key,
+                format!(
+                    "`{}` is named twice (their cases would overwrite each other)",
+                    variant.name
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The swept counts or tolerances: given, in range, each once.
+fn validate_points(spec: &StudySpec) -> Result<(), (String, String)> {
+    let fail = |key: &str, reason: String| Err((key.to_string(), reason));
+    match spec.axis() {
+        Axis::Particles => {
+            let variant_counts =
+                spec.variants.iter().enumerate().filter_map(|(k, v)| {
+                    Some((format!("variants[{k}].counts"), v.counts.as_ref()?))
+                });
+            let lists = [
+                ("counts".to_string(), &spec.counts),
+                ("quick_counts".to_string(), &spec.quick_counts),
+            ];
+            for (key, list) in lists.into_iter().chain(variant_counts) {
+                check_counts(list).map_err(|reason| (key, reason))?;
+            }
+            if !spec.smoke_counts.is_empty() {
+                check_counts(&spec.smoke_counts)
+                    .map_err(|reason| ("smoke_counts".to_string(), reason))?;
+            }
+        }
+        Axis::Tolerance => {
+            if !(spec.counts.is_empty()
+                && spec.quick_counts.is_empty()
+                && spec.smoke_counts.is_empty())
+            {
+                return fail(
+                    "tolerances",
+                    "a study sweeps either the particle count (counts) or the kinetics' tolerance (tolerances), not both".into(),
+                );
+            }
+            let smoke = Some(("smoke_tolerances", &spec.smoke_tolerances))
+                .filter(|(_, list)| !list.is_empty());
+            let lists = [
+                ("tolerances", &spec.tolerances),
+                ("quick_tolerances", &spec.quick_tolerances),
+            ];
+            for (key, list) in lists.into_iter().chain(smoke) {
+                if list.is_empty() {
+                    return fail(key, "the tolerance list is empty".into());
+                }
+                if let Some(t) = list.iter().find(|&&t| !(t > 0.0 && t < 0.1)) {
+                    return fail(
+                        key,
+                        format!("a kinetics tolerance must lie in (0, 0.1) (got {t})"),
+                    );
+                }
+            }
+        }
+    }
+    let tolerance_only = [
+        (
+            "gate.max_error_over_tolerance",
+            !spec.gate.max_error_over_tolerance.is_empty(),
+        ),
+        ("gate.max_substeps", !spec.gate.max_substeps.is_empty()),
+    ];
+    for (key, given) in tolerance_only {
+        if given && spec.axis() != Axis::Tolerance {
+            return fail(key, "bounds a sweep of the tolerance (tolerances)".into());
+        }
+    }
+    Ok(())
+}
+
+/// The gate's thresholds and the cost targets: of quantities, finite, ≥ 0.
+fn validate_thresholds(spec: &StudySpec) -> Result<(), (String, String)> {
+    let fail = |key: String, reason: String| Err((key, reason));
+    for (name, value) in &spec.gate.max_figure {
+        if !(value.is_finite() && *value >= 0.0) {
+            return fail(
+                format!("gate.max_figure.{name}"),
+                format!("the bound must be a finite number ≥ 0 (got {value})"),
+            );
+        }
+    }
+    let thresholds = [
+        ("gate.min_order", &spec.gate.min_order),
+        ("gate.max_error", &spec.gate.max_error),
+        (
+            "gate.max_error_over_tolerance",
+            &spec.gate.max_error_over_tolerance,
+        ),
+        ("cost_target", &spec.cost_target),
+    ];
+    for (table, entries) in thresholds {
+        for (name, value) in entries {
+            let key = format!("{table}.{name}");
+            if Quantity::from_name(name).is_none() {
+                return fail(key, "not a quantity: use rho, v, p or y".into());
+            }
+            if !(value.is_finite() && *value >= 0.0) {
+                return fail(
+                    key,
+                    format!("the threshold must be a finite number ≥ 0 (got {value})"),
+                );
+            }
+        }
+    }
+    let energy = spec.gate.max_energy_error;
+    if !(energy.is_finite() && energy >= 0.0) {
+        return fail(
+            "gate.max_energy_error".into(),
+            format!("the threshold must be a finite number ≥ 0 (got {energy})"),
+        );
+    }
+    Ok(())
+}
+
+/// A scene file named by the study at `study` (relative to its folder),
+/// read as the harness runs it, and its path; errors keyed `key`.
+fn read_scene(study: &Path, key: &str, file: &Path) -> Result<(Scene, PathBuf), (String, String)> {
+    let scene_file = study.parent().unwrap_or(Path::new(".")).join(file);
+    let fail = |reason: String| (key.to_string(), reason);
+    let scene_text = std::fs::read_to_string(&scene_file).map_err(|e| {
+        fail(format!(
+            "cannot read the scene file {}: {e}",
+            scene_file.display()
+        ))
+    })?;
+    let scene =
+        simulation::parse_scene(&scene_text, &scene_file).map_err(|e| fail(e.to_string()))?;
+    Ok((scene, scene_file))
+}
+
+/// Every variant of the study at `path` with its scene, checked at every
+/// count it runs.
+fn variants(spec: &StudySpec, path: &Path) -> Result<Vec<Variant>, (String, String)> {
+    let (base, scene_file) = read_scene(path, "scene", &spec.scene)?;
+    if spec.variants.is_empty() {
+        for (list, counts) in [
+            ("smoke_counts", &spec.smoke_counts),
+            ("quick_counts", &spec.quick_counts),
+            ("counts", &spec.counts),
+        ] {
+            check_scene_at_counts(&base, &scene_file, counts)
+                .map_err(|reason| (list.to_string(), reason))?;
+        }
+        return Ok(vec![Variant {
+            name: base.kernel.kind.name().to_string(),
+            scene: base,
+            gated: true,
+            counts: None,
+        }]);
+    }
+    let variant_specs = match &spec.scan {
+        Some(scan) => scan.expand(&spec.variants),
+        None => spec.variants.clone(),
+    };
+    let scanned = spec.scan.as_ref().map_or(1, |scan| scan.values.len());
+    variant_specs
+        .iter()
+        .enumerate()
+        .map(|(k, variant)| {
+            // a scanned variant's errors are those of the study file's entry
+            let k = k / scanned;
+            let (own, own_file) = match &variant.scene {
+                Some(file) => read_scene(path, &format!("variants[{k}].scene"), file)?,
+                None => (base.clone(), scene_file.clone()),
+            };
+            let scene = apply_variant(&own, variant, &own_file)
+                .map_err(|reason| (format!("variants[{k}].set"), reason))?;
+            let counts = [
+                ("smoke_counts", &spec.smoke_counts),
+                ("quick_counts", &spec.quick_counts),
+                ("counts", variant.counts.as_ref().unwrap_or(&spec.counts)),
+            ];
+            for (list, counts) in counts {
+                check_scene_at_counts(&scene, &own_file, counts).map_err(|reason| {
+                    (
+                        list.to_string(),
+                        format!("variant `{}`: {reason}", variant.name),
+                    )
+                })?;
+            }
+            if spec.axis() == Axis::Tolerance && variant.counts.is_some() {
+                return Err((
+                    format!("variants[{k}].counts"),
+                    "a sweep of the tolerance runs at the scene's particle count".into(),
+                ));
+            }
+            Ok(Variant {
+                name: variant.name.clone(),
+                scene,
+                gated: variant.gated,
+                counts: variant.counts.clone(),
+            })
+        })
+        .collect()
+}
+
+/// What the study asks of its variants: kinetics to sweep the tolerance
+/// of, and the variants its substep bounds name.
+fn validate_variants(spec: &StudySpec, variants: &[Variant]) -> Result<(), (String, String)> {
+    if spec.axis() == Axis::Tolerance {
+        if let Some(v) = variants.iter().find(|v| v.scene.effects.kinetics.is_none()) {
+            return Err((
+                "tolerances".into(),
+                format!(
+                    "variant `{}`: its scene has no [effects.kinetics] whose tolerance to sweep",
+                    v.name
+                ),
+            ));
+        }
+    }
+    for (k, bound) in spec.gate.max_substeps.iter().enumerate() {
+        let key = format!("gate.max_substeps[{k}]");
+        for name in [&bound.variant, &bound.relative_to] {
+            if !variants.iter().any(|v| &v.name == name) {
+                return Err((key, format!("no variant named `{name}`")));
+            }
+        }
+        if !(bound.factor > 0.0 && bound.factor.is_finite()) {
+            return Err((
+                format!("{key}.factor"),
+                format!("must be positive and finite (got {})", bound.factor),
+            ));
+        }
+    }
+    Ok(())
+}
