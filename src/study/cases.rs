@@ -81,7 +81,7 @@ impl Study {
         let mut cases = Vec::new();
         for variant in &self.variants {
             for point in self.points(variant, tier) {
-                let mut scene = variant.scene.clone();
+                let mut scene = variant.scene_at(tier).clone();
                 let id = match point {
                     Point::Particles(count) => {
                         scene.set_particle_count(count);
@@ -268,7 +268,8 @@ fn assemble(
         if let Some(last) =
             last.filter(|_| point == finest && study.variants.len() > 1 && axis == Axis::Particles)
         {
-            finest_by_variant.push((variant.clone(), this.variant.scene.clone(), last.clone()));
+            let scene = this.variant.scene_at(options.tier).clone();
+            finest_by_variant.push((variant.clone(), scene, last.clone()));
         }
         if largest.is_none() && point == finest {
             largest = Some((case.clone(), snapshots));
@@ -277,7 +278,7 @@ fn assemble(
     }
     let (largest, largest_snapshots) = largest.expect("the first variant ran its finest case");
     let largest_final = largest_snapshots.last().cloned();
-    let reference_scene = &study.variants[0].scene;
+    let reference_scene = study.variants[0].scene_at(options.tier);
     let profiles = match axis {
         // a reactor's state is uniform: there is no profile to show
         Axis::Tolerance => Vec::new(),

@@ -5,6 +5,7 @@ use super::spec::{Axis, Point, StudySpec, Tier, VariantSpec};
 use super::{Quantity, Study, StudyError, Variant};
 use crate::scene::{check_name, Scene};
 use crate::simulation::{self};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 impl Study {
@@ -89,8 +90,17 @@ fn check_scene_at_counts(scene: &Scene, file: &Path, counts: &[usize]) -> Result
 
 /// The scene with the variant's keys set, validated like a scene file.
 fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Result<Scene, String> {
+    apply_keys(base, &variant.set, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
+}
+
+/// The scene with the dotted `keys` set, validated like a scene file.
+fn apply_keys(
+    base: &Scene,
+    keys: &BTreeMap<String, toml::Value>,
+    scene_file: &Path,
+) -> Result<Scene, String> {
     let mut value = toml::Value::try_from(base).map_err(|e| e.to_string())?;
-    for (key, new) in &variant.set {
+    for (key, new) in keys {
         let mut slot = &mut value;
         // an array's entries by index: `materials.0.eos.gamma`
         for part in key.split('.') {
@@ -98,14 +108,25 @@ fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Resu
                 (Ok(index), true) => slot.get_mut(index),
                 _ => slot.get_mut(part),
             };
-            slot = entry.ok_or_else(|| {
-                format!("variant `{}`: the scene has no key `{key}`", variant.name)
-            })?;
+            slot = entry.ok_or_else(|| format!("the scene has no key `{key}`"))?;
         }
         *slot = new.clone();
     }
     // from the value, not a rewritten text: its line numbers would be of the rewrite
-    Scene::from_value(value, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
+    Scene::from_value(value, scene_file).map_err(|e| e.to_string())
+}
+
+/// A variant's scene at the smoke tier: `scene` with the study's
+/// `smoke_set`, checked at the smoke counts.
+fn smoke_scene(spec: &StudySpec, scene: &Scene, file: &Path) -> Result<Scene, (String, String)> {
+    if spec.smoke_set.is_empty() {
+        return Ok(scene.clone());
+    }
+    let smoke = apply_keys(scene, &spec.smoke_set, file)
+        .map_err(|reason| ("smoke_set".to_string(), reason))?;
+    check_scene_at_counts(&smoke, file, spec.counts(Tier::Smoke))
+        .map_err(|reason| ("smoke_set".to_string(), reason))?;
+    Ok(smoke)
 }
 
 /// The first rule the study file breaks on its own, as (key, reason).
@@ -285,6 +306,7 @@ fn variants(spec: &StudySpec, path: &Path) -> Result<Vec<Variant>, (String, Stri
         }
         return Ok(vec![Variant {
             name: base.kernel.kind.name().to_string(),
+            smoke_scene: smoke_scene(spec, &base, &scene_file)?,
             scene: base,
             gated: true,
             counts: None,
@@ -328,6 +350,7 @@ fn variants(spec: &StudySpec, path: &Path) -> Result<Vec<Variant>, (String, Stri
             }
             Ok(Variant {
                 name: variant.name.clone(),
+                smoke_scene: smoke_scene(spec, &scene, &own_file)?,
                 scene,
                 gated: variant.gated,
                 counts: variant.counts.clone(),

@@ -163,9 +163,21 @@ pub struct Study {
 pub struct Variant {
     pub name: String,
     pub scene: Scene,
+    /// The scene at the smoke tier: `scene` with the study's `smoke_set`.
+    pub smoke_scene: Scene,
     pub gated: bool,
     /// The full sweep's counts when not the study's.
     pub counts: Option<Vec<usize>>,
+}
+
+impl Variant {
+    /// The variant's scene in a sweep of `tier`.
+    pub fn scene_at(&self, tier: Tier) -> &Scene {
+        match tier {
+            Tier::Smoke => &self.smoke_scene,
+            Tier::Quick | Tier::Full => &self.scene,
+        }
+    }
 }
 
 /// One finished case.

@@ -35,6 +35,11 @@ pub struct StudySpec {
     /// Tolerances of the smoke sweep; the quick sweep's where none are given.
     #[serde(default)]
     pub smoke_tolerances: Vec<f64>,
+    /// Dotted scene keys set in every variant's scene at the smoke tier
+    /// alone, as a variant's `set` (e.g. a refined reference's particles,
+    /// kept in proportion to the smoke counts).
+    #[serde(default)]
+    pub smoke_set: BTreeMap<String, toml::Value>,
     /// Scene settings varied on top of the scene file; none means the scene as it is.
     #[serde(default)]
     pub variants: Vec<VariantSpec>,
