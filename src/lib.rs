@@ -15,7 +15,7 @@
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let mut scene = Scene::load(Path::new("studies/sod.toml"))?;
 //! scene.set_particle_count(200);
-//! let outcome = simulation::run(&scene, |_time, _steps| {})?;
+//! let outcome = simulation::run(&scene, &mut |_time, _steps| {})?;
 //! let l1 = outcome.summary.l1.expect("sod.toml names its exact solution");
 //! println!("L1(rho) = {:.3e}, energy error {:.1e}", l1.rho, outcome.summary.energy_error);
 //! assert!(l1.rho < 0.05 && outcome.summary.energy_error < 1e-3);
@@ -85,4 +85,6 @@ pub mod solver;
 #[deny(missing_docs)]
 pub mod space;
 pub mod study;
+#[deny(missing_docs)]
+pub mod table;
 pub mod vtk;

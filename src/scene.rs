@@ -6,6 +6,7 @@ use crate::effects::{Context, EffectsSpec, FileError};
 use crate::kernel::KernelKind;
 use crate::materials::{Explosive, MaterialSpec, Materials};
 use crate::solver::{StepMode, TimeStepControl};
+use crate::table::{self, bounded, TableError};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -147,16 +148,14 @@ impl Scene {
 
     /// Parses and validates scene text; `file` names it in errors.
     pub fn parse(text: &str, file: &Path) -> Result<Self, SceneError> {
-        let scene = serde_path_to_error::deserialize(toml::Deserializer::new(text))
-            .map_err(|e| deserialize_error(e, file))?;
+        let scene = table::parse(text).map_err(|e| read_error(e, file))?;
         Self::finish(scene, file)
     }
 
     /// Validates a scene given as a TOML value (a study variant's rewrite
     /// of a scene file); `file` names it in errors.
     pub fn from_value(value: toml::Value, file: &Path) -> Result<Self, SceneError> {
-        let scene =
-            serde_path_to_error::deserialize(value).map_err(|e| deserialize_error(e, file))?;
+        let scene = table::from_value(value).map_err(|e| read_error(e, file))?;
         Self::finish(scene, file)
     }
 
@@ -519,40 +518,19 @@ pub fn check_axes(values: &[f64], dim: usize, key: &str) -> Result<(), (String, 
     Ok(())
 }
 
-/// The error of a scene that does not deserialize, with its key and a
-/// reason whose echoed source lines are cut short (a deeply nested or
-/// minified input would echo all of itself).
-fn deserialize_error<E: std::fmt::Display>(
-    error: serde_path_to_error::Error<E>,
-    file: &Path,
-) -> SceneError {
-    let key = error.path().to_string();
-    let reason = bounded(error.into_inner().to_string().trim_end());
-    match key.as_str() {
-        "." => SceneError::Malformed {
+/// The error of a scene that does not read, with its key.
+fn read_error(error: TableError, file: &Path) -> SceneError {
+    match error.key.as_str() {
+        "" => SceneError::Malformed {
             file: file.to_path_buf(),
-            reason,
+            reason: error.reason,
         },
         _ => SceneError::Invalid {
             file: file.to_path_buf(),
-            key,
-            reason,
+            key: error.key,
+            reason: error.reason,
         },
     }
-}
-
-/// The longest line of a message's echoed input, in characters.
-const MAX_ECHO: usize = 200;
-
-/// `text` with every line longer than `MAX_ECHO` characters cut there.
-pub fn bounded(text: &str) -> String {
-    text.lines()
-        .map(|line| match line.char_indices().nth(MAX_ECHO) {
-            Some((cut, _)) => format!("{}… (cut)", &line[..cut]),
-            None => line.to_string(),
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// The longest name accepted for a scene, study or variant.

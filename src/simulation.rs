@@ -191,8 +191,9 @@ pub struct RunOutcome {
     pub snapshots: Vec<Snapshot>,
 }
 
-/// Runs `scene` on the current rayon pool; `progress(t, steps)` follows the run.
-pub fn run(scene: &Scene, progress: impl FnMut(f64, u64)) -> Result<RunOutcome, RunError> {
+/// Runs `scene` on the current rayon pool; `progress(t, steps)` follows the
+/// run (a trait object, so that the solver is compiled once, here).
+pub fn run(scene: &Scene, progress: &mut dyn FnMut(f64, u64)) -> Result<RunOutcome, RunError> {
     match scene.dim {
         1 => run_in::<1>(scene, progress),
         2 => run_in::<2>(scene, progress),
@@ -243,7 +244,7 @@ pub fn with_threads<T: Send>(
 
 fn run_in<const D: usize>(
     scene: &Scene,
-    mut progress: impl FnMut(f64, u64),
+    progress: &mut dyn FnMut(f64, u64),
 ) -> Result<RunOutcome, RunError> {
     let reference = reference_for(scene).map_err(|reason| RunError::Exact {
         scene: scene.name.clone(),
@@ -561,7 +562,9 @@ pub struct StepRate {
     /// without adaptive h).
     pub h_iterations_per_particle_step: f64,
     /// The process's peak resident memory while stepping, and that less
-    /// what it held before the set-up, per particle (None off Linux).
+    /// what it held before the set-up, per particle (None off Linux): the
+    /// whole process's, so a run's own only in a process of its own, as
+    /// `study bench` is.
     pub peak_memory_bytes: Option<u64>,
     pub bytes_per_particle: Option<f64>,
 }

@@ -120,15 +120,12 @@ references! {
 /// A table's keys (all but `kind`) read into the kind's table type.
 fn read<T: DeserializeOwned>(table: &ExactTable) -> Result<T, (String, String)> {
     let value = toml::Value::Table(table.keys.clone());
-    serde_path_to_error::deserialize(value).map_err(|e| {
-        let key = match e.path().to_string().as_str() {
-            "." => "exact".to_string(),
+    crate::table::from_value(value).map_err(|e| {
+        let key = match e.key.as_str() {
+            "" => "exact".to_string(),
             path => format!("exact.{path}"),
         };
-        (
-            key,
-            crate::scene::bounded(e.into_inner().to_string().trim_end()),
-        )
+        (key, e.reason)
     })
 }
 

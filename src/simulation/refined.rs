@@ -23,7 +23,7 @@ impl Runs for KeptRuns {
         if let Some(kept) = case_store::read(&folder, scene) {
             return Ok(kept.snapshots);
         }
-        let outcome = super::run(scene, |_, _| {}).map_err(|e| {
+        let outcome = super::run(scene, &mut |_, _| {}).map_err(|e| {
             format!(
                 "the refined run at {} particles: {e}",
                 scene.particles.count

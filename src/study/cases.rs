@@ -376,7 +376,7 @@ fn run_or_reuse(
     }
     let end = case.scene.end_time;
     let outcome = match simulation::with_threads(options.threads, || {
-        simulation::run(&case.scene, |time, steps| {
+        simulation::run(&case.scene, &mut |time, steps| {
             (options.progress)(Progress::Running {
                 case: k,
                 cases: n,

@@ -20,11 +20,10 @@ impl Study {
             key,
             reason,
         };
-        let spec: StudySpec = serde_path_to_error::deserialize(toml::Deserializer::new(&text))
-            .map_err(|e| {
-                let key = e.path().to_string();
-                fail((key, e.into_inner().to_string().trim_end().to_string()))
-            })?;
+        let spec: StudySpec = crate::table::parse(&text).map_err(|e| {
+            let key = if e.key.is_empty() { ".".into() } else { e.key };
+            fail((key, e.reason))
+        })?;
         validate_spec(&spec).map_err(fail)?;
         let variants = variants(&spec, path).map_err(fail)?;
         validate_variants(&spec, &variants).map_err(fail)?;
@@ -90,7 +89,8 @@ fn check_scene_at_counts(scene: &Scene, file: &Path, counts: &[usize]) -> Result
 
 /// The scene with the variant's keys set, validated like a scene file.
 fn apply_variant(base: &Scene, variant: &VariantSpec, scene_file: &Path) -> Result<Scene, String> {
-    apply_keys(base, &variant.set, scene_file).map_err(|e| format!("variant `{}`: {e}", variant.name))
+    apply_keys(base, &variant.set, scene_file)
+        .map_err(|e| format!("variant `{}`: {e}", variant.name))
 }
 
 /// The scene with the dotted `keys` set, validated like a scene file.

@@ -564,7 +564,7 @@ fn run_scene(
     let out = out.unwrap_or_else(|| Path::new("reports/runs").join(&scene.name));
     let progress = RunProgress::new(&scene.name, scene.end_time);
     let result = simulation::with_threads(threads, || {
-        simulation::run(&scene, |time, steps| progress.show(time, steps))
+        simulation::run(&scene, &mut |time, steps| progress.show(time, steps))
     })?;
     progress.finish();
     // a run that stopped keeps what it passed through beside the diagnostic

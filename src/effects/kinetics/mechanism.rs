@@ -265,12 +265,7 @@ impl Mechanism {
             key,
             reason,
         };
-        let mechanism: Mechanism = serde_path_to_error::deserialize(toml::Deserializer::new(text))
-            .map_err(|e| {
-                let key = e.path().to_string();
-                let reason = e.into_inner().to_string().trim_end().to_string();
-                fail(if key == "." { String::new() } else { key }, reason)
-            })?;
+        let mechanism: Mechanism = crate::table::parse(text).map_err(|e| fail(e.key, e.reason))?;
         mechanism
             .validate()
             .map_err(|(key, reason)| fail(key, reason))?;

@@ -48,11 +48,6 @@ pub enum PlotError {
     },
     #[error("{}: cannot draw: {reason}", path.display())]
     Draw { path: PathBuf, reason: String },
-    #[error("{}: cannot rename into place: {cause}", path.display())]
-    Rename {
-        path: PathBuf,
-        cause: std::io::Error,
-    },
     #[error(transparent)]
     Write(#[from] WriteError),
 }
@@ -287,25 +282,23 @@ fn write_figure<F: Figure>(dir: &Path, stem: &str, figure: &F) -> Result<(), Plo
         cause,
     })?;
 
-    // BitMapBackend picks the encoder from the extension, so the temporary name ends in .png.
+    // drawn into an RGB buffer, then encoded: PNG is all the bitmap needs
     let png = dir.join(format!("{stem}.png"));
-    let temporary = dir.join(format!(".{stem}.{}.tmp.png", std::process::id()));
-    let written = paint(BitMapBackend::new(&temporary, figure.size()), figure)
-        .map_err(|DrawFailure(reason)| PlotError::Draw {
-            path: png.clone(),
-            reason,
-        })
-        .and_then(|()| {
-            std::fs::rename(&temporary, &png).map_err(|cause| PlotError::Rename {
-                path: png.clone(),
-                cause,
-            })
-        });
-    if written.is_err() {
-        // Best effort: the error that matters is the one returned below.
-        let _ = std::fs::remove_file(&temporary);
-    }
-    written?;
+    let (width, height) = figure.size();
+    let mut pixels = vec![0u8; 3 * width as usize * height as usize];
+    paint(
+        BitMapBackend::with_buffer(&mut pixels, (width, height)),
+        figure,
+    )
+    .map_err(|DrawFailure(reason)| PlotError::Draw {
+        path: png.clone(),
+        reason,
+    })?;
+    let encoded = encode_png(width, height, &pixels).map_err(|reason| PlotError::Draw {
+        path: png.clone(),
+        reason,
+    })?;
+    write_atomic(&png, &encoded)?;
 
     let svg_path = dir.join(format!("{stem}.svg"));
     let mut svg = String::new();
@@ -316,6 +309,22 @@ fn write_figure<F: Figure>(dir: &Path, stem: &str, figure: &F) -> Result<(), Plo
         },
     )?;
     Ok(write_atomic(&svg_path, svg.as_bytes())?)
+}
+
+/// An 8-bit RGB image as a PNG file's bytes.
+fn encode_png(width: u32, height: u32, pixels: &[u8]) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    // a plot is mostly flat colour: filtering row by row and deflating hard
+    // keeps the committed figures small
+    encoder.set_compression(png::Compression::Best);
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(pixels).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())?;
+    Ok(bytes)
 }
 
 fn paint<DB: DrawingBackend>(backend: DB, figure: &impl Figure) -> Drawn<()>

@@ -1,6 +1,6 @@
 //! Sod's shock tube: the exact Riemann solution and SPH convergence to it.
 
-mod common;
+use crate::common;
 
 use blastsph::exact::riemann::{Primitive, RiemannProblem};
 use blastsph::metrics::fit_power_law;
@@ -29,7 +29,7 @@ fn density_error_falls_with_resolution_at_order_above_0_6() {
     let mut spacing = Vec::new();
     let mut rho_error = Vec::new();
     for n in counts {
-        let outcome = simulation::run(&common::scene("sod.toml", n), |_, _| {}).unwrap();
+        let outcome = simulation::run(&common::scene("sod.toml", n), &mut |_, _| {}).unwrap();
         let l1 = outcome
             .summary
             .l1

@@ -81,7 +81,7 @@ fn reactor_scene(k: f64, activation: f64, tolerance: f64) -> Scene {
 }
 
 fn column(scene: &Scene, name: &str) -> (Vec<f64>, simulation::Summary) {
-    let outcome = simulation::run(scene, |_, _| {}).unwrap();
+    let outcome = simulation::run(scene, &mut |_, _| {}).unwrap();
     let last = outcome.snapshots.last().unwrap();
     let column = last.extra.iter().find(|(column, _)| column == name);
     (column.unwrap().1.clone(), outcome.summary)
@@ -250,7 +250,7 @@ fn two_step_mechanism_keeps_mass_and_energy() {
     // T = 5 at the start: e = e_fuel + c_v T = 50 + 5 × 5
     let (reference, _) = mixture_reactor("two_step.toml", 75.0, 0.5, 1e-10);
     let scene = mixture_scene("two_step.toml", 75.0, 1e-6);
-    let outcome = simulation::run(&scene, |_, _| {}).unwrap();
+    let outcome = simulation::run(&scene, &mut |_, _| {}).unwrap();
     let last = outcome.snapshots.last().unwrap();
     let column = |name: &str| {
         let found = last.extra.iter().find(|(column, _)| column == name);
@@ -316,7 +316,7 @@ fn a_mechanism_spanning_eight_decades_takes_bounded_substeps() {
     assert!(stiff < 2 * mild, "{stiff} substeps for 1e8, {mild} for 1e2");
     // in the hydrodynamic run, Σ Y stays 1 and the slow step its closed form
     let scene = mixture_scene("stiff.toml", 15.0, 1e-8);
-    let outcome = simulation::run(&scene, |_, _| {}).unwrap();
+    let outcome = simulation::run(&scene, &mut |_, _| {}).unwrap();
     let last = outcome.snapshots.last().unwrap();
     let product = &last.extra.iter().find(|(c, _)| c == "product").unwrap().1;
     let exact = -(-0.5_f64).exp_m1();

@@ -3,7 +3,8 @@
 //! solve's first guess from the continuity equation, and what `study
 //! bench` reports.
 
-mod common;
+use crate::common;
+use std::process::Command;
 
 use blastsph::bench;
 use blastsph::report::performance;
@@ -44,14 +45,29 @@ fn the_h_solve_mostly_takes_one_iteration() {
 }
 
 #[test]
-fn a_bench_counts_its_steps_and_memory() {
+fn a_bench_counts_its_steps() {
     let scene = common::scene("bench_box2d.toml", 4096);
     let rate = simulation::step_rate(&scene, Some(5)).unwrap();
     assert_eq!((rate.particles, rate.steps), (4096, 5));
     let expected = (4096 * 5) as f64 / rate.seconds;
     assert!((rate.particle_steps_per_second - expected).abs() <= 1e-9 * expected);
     assert!(rate.phase_seconds.total() <= rate.seconds * 1.01);
-    if let Some(bytes) = rate.bytes_per_particle {
+}
+
+#[test]
+fn a_bench_in_its_own_process_measures_its_own_memory() {
+    // the peak resident memory is the process's: the tests share one, so
+    // the figure is measured by the driver, as the report measures it
+    let output = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args(["bench", "studies/bench_box2d.toml", "--particles", "4096"])
+        .args(["--steps", "5", "--threads", "1"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let rate: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(rate["particles"], 4096);
+    if let Some(bytes) = rate["bytes_per_particle"].as_f64() {
         // positions, velocities, the neighbour list's rows: at least a few
         // hundred bytes, and not the megabytes a leak per particle would be
         assert!(

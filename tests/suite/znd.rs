@@ -3,7 +3,7 @@
 //! finds in particles, the speed it fits and the errors it measures, on
 //! particles laid on the exact steady profile; the scene errors it refuses.
 
-mod common;
+use crate::common;
 
 use blastsph::exact::znd::{ZndProblem, ZndSolution};
 use blastsph::exact::Reference;

@@ -1,7 +1,7 @@
 //! What the hard cases hold to beyond their gates: conservation to
 //! round-off where the scheme conserves exactly, net of what walls did.
 
-mod common;
+use crate::common;
 
 use blastsph::simulation;
 
@@ -12,7 +12,7 @@ use blastsph::simulation;
 fn the_vortex_conserves_angular_momentum_net_of_the_walls() {
     let mut scene = common::scene("hard/gresho.toml", 1600);
     scene.end_time = 0.2;
-    let summary = simulation::run(&scene, |_, _| {}).unwrap().summary;
+    let summary = simulation::run(&scene, &mut |_, _| {}).unwrap().summary;
     let angular = summary.angular_momentum_error.expect("a 2D run");
     assert!(angular < 1e-13, "angular momentum error {angular:e}");
     assert!(
@@ -27,7 +27,7 @@ fn the_vortex_conserves_angular_momentum_net_of_the_walls() {
 /// centre's wall heating is reported apart from the L1 outside it.
 #[test]
 fn noh_reports_the_wall_heating_apart() {
-    let summary = simulation::run(&common::scene("hard/noh1d.toml", 400), |_, _| {})
+    let summary = simulation::run(&common::scene("hard/noh1d.toml", 400), &mut |_, _| {})
         .unwrap()
         .summary;
     assert!(

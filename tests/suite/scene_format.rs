@@ -3,7 +3,7 @@
 //! periodic wrap of the deposit, per-region particle counts and round
 //! regions; and bad combinations are errors naming the key.
 
-mod common;
+use crate::common;
 
 use blastsph::domain::Domain;
 use blastsph::init::{self, Initial};
@@ -151,7 +151,7 @@ fn the_gresho_vortex_stays_in_equilibrium() {
     // 50 × 50 particles: at t = 0.05 (about 20 steps) the rotation is kept
     // and no radial flow has started.
     let text = box_scene(2500, "periodic", VORTEX).replace("end_time = 0.01", "end_time = 0.05");
-    let outcome = simulation::run(&parse(&text), |_, _| {}).unwrap();
+    let outcome = simulation::run(&parse(&text), &mut |_, _| {}).unwrap();
     let last = outcome.snapshots.last().unwrap();
     let frame = vortex_frame(&last.x, &last.v);
     let n = frame.len() as f64;
@@ -215,7 +215,7 @@ fn zero_contrast_leaves_the_ambient_gas_cold_and_runs() {
     let (initial, _) = deposited(&scene);
     let cold = initial.particles.e.iter().filter(|&&e| e == 0.0).count();
     assert!(cold > initial.particles.len() / 2);
-    let summary = simulation::run(&scene, |_, _| {}).unwrap().summary;
+    let summary = simulation::run(&scene, &mut |_, _| {}).unwrap().summary;
     assert!(summary.energy_error < 1e-3, "{}", summary.energy_error);
 }
 

@@ -2,7 +2,7 @@
 //! (errors fall with N, or with the kinetics' tolerance; orders and errors
 //! within the study's bounds) and reproduce its golden table in golden/.
 
-mod common;
+use crate::common;
 
 use blastsph::study::{self, Study, SweepOptions};
 
@@ -26,7 +26,7 @@ fn gate(name: &str) {
         "{name} fails its gate:\n{}",
         failures.join("\n")
     );
-    insta::with_settings!({ snapshot_path => "../golden", prepend_module_to_snapshot => false }, {
+    insta::with_settings!({ snapshot_path => "../../golden", prepend_module_to_snapshot => false }, {
         insta::assert_snapshot!(golden, outcome.golden_table());
     });
 }

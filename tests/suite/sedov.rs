@@ -1,7 +1,7 @@
 //! The Sedov–Taylor blast: the SPH run against the similarity solution, and
 //! the hard cases (a 1e-10 energy contrast, a run that must stop).
 
-mod common;
+use crate::common;
 
 use blastsph::simulation::{self, RunError};
 
@@ -11,7 +11,7 @@ use blastsph::simulation::{self, RunError};
 /// shock keeps below the analytic one (0.70 of it at 2000 particles), but
 /// not far.
 fn check_blast(scene: &str) -> simulation::Summary {
-    let outcome = simulation::run(&common::scene(scene, 2000), |_, _| {}).unwrap();
+    let outcome = simulation::run(&common::scene(scene, 2000), &mut |_, _| {}).unwrap();
     let summary = outcome.summary;
     assert!((summary.time - 0.1).abs() < 1e-15);
     assert!(
@@ -65,7 +65,7 @@ fn a_run_that_cannot_go_on_stops_with_a_diagnostic() {
     // box, so minimum images are ambiguous and the solver refuses to start.
     let mut scene = common::scene("sod.toml", 3);
     scene.domain.boundary = vec![blastsph::domain::Boundary::Periodic];
-    let error = match simulation::run(&scene, |_, _| {}) {
+    let error = match simulation::run(&scene, &mut |_, _| {}) {
         Err(error @ RunError::Breakdown { .. }) => error.to_string(),
         Err(other) => panic!("unexpected error {other}"),
         Ok(_) => panic!("the run should have stopped"),
@@ -87,7 +87,7 @@ fn a_blast_that_reaches_no_particle_is_refused() {
     let mut scene = common::scene("sedov.toml", 2000);
     scene.blast.as_mut().unwrap().center = vec![0.0123, 0.0071];
     scene.blast.as_mut().unwrap().radius_in_h = 1e-3;
-    let Err(error) = simulation::run(&scene, |_, _| {}) else {
+    let Err(error) = simulation::run(&scene, &mut |_, _| {}) else {
         panic!("the run should have been refused");
     };
     let message = error.to_string();
@@ -118,8 +118,10 @@ fn the_energy_control_keeps_the_blast_s_energy_error_small() {
     plain.time_step.energy_tolerance = None;
     let mut controlled = plain.clone();
     controlled.time_step.energy_tolerance = Some(5e-7);
-    let plain = simulation::run(&plain, |_, _| {}).unwrap().summary;
-    let controlled = simulation::run(&controlled, |_, _| {}).unwrap().summary;
+    let plain = simulation::run(&plain, &mut |_, _| {}).unwrap().summary;
+    let controlled = simulation::run(&controlled, &mut |_, _| {})
+        .unwrap()
+        .summary;
     // measured at 2000 particles: 6.5e-4 plain, 1.08e-4 controlled
     assert!(
         controlled.energy_error < 1.5e-4 && controlled.energy_error < 0.25 * plain.energy_error,

@@ -1,7 +1,7 @@
 //! The cell-list neighbour search and the neighbour list kept across steps,
 //! against brute-force O(N²) oracles that use nothing but `Domain::separation`.
 
-mod common;
+use crate::common;
 
 use blastsph::domain::{Boundary, Domain};
 use blastsph::neighbor_list::NeighborList;

@@ -140,7 +140,7 @@ fn lay_out_and_step(scene: &Scene, file: &Path) {
         assert!(count > 0, "a valid scene lays out particles");
     }
     // an error (the step limit, a breakdown) is a fine outcome; a panic is not
-    let _ = simulation::with_threads(Some(1), || simulation::run(&scene, |_, _| {}));
+    let _ = simulation::with_threads(Some(1), || simulation::run(&scene, &mut |_, _| {}));
 }
 
 #[test]

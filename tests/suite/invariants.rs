@@ -1,6 +1,6 @@
 //! Conservation, determinism, and effects that run only when asked for.
 
-mod common;
+use crate::common;
 
 use blastsph::domain::Boundary;
 use blastsph::effects::conduction::ConductionSpec;
@@ -14,7 +14,7 @@ use blastsph::solver::{Solver, StepMode};
 use blastsph::space::Vector;
 
 fn run(scene: &Scene) -> RunOutcome {
-    simulation::run(scene, |_, _| {}).unwrap()
+    simulation::run(scene, &mut |_, _| {}).unwrap()
 }
 
 /// Sod with periodic ends: no wall pushes on the gas, so momentum is conserved.

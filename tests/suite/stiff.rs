@@ -3,7 +3,7 @@
 //! (no fault, the energy conserved, the substeps bounded) beside the
 //! standard case (E_a = 20) at the same resolution.
 
-mod common;
+use crate::common;
 
 use blastsph::exact::znd::{ZndProblem, ZndSolution};
 use blastsph::scene::Scene;
@@ -73,7 +73,7 @@ fn the_stiff_case_runs_without_a_fault_and_conserves_the_energy() {
     let run = |name: &str| {
         let mut scene = variant(name);
         scene.particles.count = 288;
-        simulation::run(&scene, |_, _| {}).expect("no fault")
+        simulation::run(&scene, &mut |_, _| {}).expect("no fault")
     };
     let (standard, stiff) = (run("cubic"), run("stiff"));
     for (name, outcome) in [("standard", &standard), ("stiff", &stiff)] {

@@ -2,7 +2,7 @@
 //! through the solver's stages without any change to the solver, in a set
 //! of effects made with `effect_set!` beside the registered ones.
 
-mod common;
+use crate::common;
 
 use blastsph::domain::Boundary;
 use blastsph::effects::{Effect, Pair, PairForce, Registered, Source};

@@ -1,14 +1,14 @@
 //! The TNT slab: JWL products lit by the programmed burn, against the CJ
 //! state and the exact Taylor-wave profile.
 
-mod common;
+use crate::common;
 
 use blastsph::simulation;
 use std::path::Path;
 
 #[test]
 fn detonation_at_2000_particles_reaches_the_cj_peaks() {
-    let outcome = simulation::run(&common::scene("tnt.toml", 2000), |_, _| {}).unwrap();
+    let outcome = simulation::run(&common::scene("tnt.toml", 2000), &mut |_, _| {}).unwrap();
     let summary = &outcome.summary;
     assert_eq!(
         outcome.snapshots.len(),
@@ -44,7 +44,7 @@ fn detonation_at_2000_particles_reaches_the_cj_peaks() {
 /// more than 6 h behind the front.
 #[test]
 fn explosive_ahead_of_the_front_stays_at_rest() {
-    let outcome = simulation::run(&common::scene("tnt.toml", 1000), |_, _| {}).unwrap();
+    let outcome = simulation::run(&common::scene("tnt.toml", 1000), &mut |_, _| {}).unwrap();
     let snapshot = outcome
         .snapshots
         .iter()

@@ -2,7 +2,7 @@
 //! cases folder, and `study report` merging them into the single-process
 //! sweep's results.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

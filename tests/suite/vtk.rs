@@ -1,7 +1,7 @@
 //! VTK snapshots read back as ParaView reads them: the series' times, each
 //! file's point count and every field of the run with its values.
 
-mod common;
+use crate::common;
 
 use blastsph::scene::Scene;
 use blastsph::simulation;
@@ -89,7 +89,7 @@ fn a_series_holds_every_output_time_and_every_field() {
     let mut scene = Scene::load(&common::studies().join("hard/products_air.toml")).unwrap();
     scene.set_particle_count(300);
     scene.output_times = vec![scene.end_time / 3.0, 2.0 * scene.end_time / 3.0];
-    let outcome = simulation::run(&scene, |_, _| {}).unwrap();
+    let outcome = simulation::run(&scene, &mut |_, _| {}).unwrap();
     let dir = tempfile::tempdir().unwrap();
     vtk::write_series(dir.path(), &outcome.snapshots).unwrap();
 

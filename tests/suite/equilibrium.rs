@@ -14,7 +14,7 @@
 //! and the products' CJ state from E₀ is D = 7.57 km/s, p = 27.4 GPa
 //! (LX-17 detonates at 7.6 km/s, about 27 GPa).
 
-mod common;
+use crate::common;
 
 use blastsph::effects::Effect;
 use blastsph::materials::detonation::chapman_jouguet;

@@ -1,5 +1,4 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)]
 
 use blastsph::domain::{Boundary, Domain};
 use blastsph::effects::smoothing::AdaptiveSmoothingSpec;

@@ -1,6 +1,6 @@
 //! The study machinery: bad study files, resuming, results, and a gate that can fail.
 
-mod common;
+use crate::common;
 
 use blastsph::metrics::fit_power_law;
 use blastsph::report::{figures, page};

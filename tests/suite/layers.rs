@@ -23,6 +23,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
             "effects",
             "solver",
             "snapshot",
+            "table",
         ],
     ),
     ("input", &["scene", "init"]),

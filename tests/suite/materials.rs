@@ -1,7 +1,7 @@
 //! Materials: one EOS per material, chosen per particle; a reacting
 //! explosive mixes its unreacted phase and its products.
 
-mod common;
+use crate::common;
 
 use blastsph::materials::{Eos, Jwl, MaterialSpec, MaterialState, Materials, Reacting, Unreacted};
 use blastsph::scene::Scene;
@@ -63,7 +63,7 @@ p = 1e8
 #[test]
 fn products_next_to_air_conserve_mass_momentum_and_energy() {
     let scene = Scene::parse(PRODUCTS_AND_AIR, Path::new("products_and_air.toml")).unwrap();
-    let outcome = simulation::run(&scene, |_, _| {}).expect("the two materials run");
+    let outcome = simulation::run(&scene, &mut |_, _| {}).expect("the two materials run");
     let summary = &outcome.summary;
     assert!((summary.time - 4e-6).abs() < 1e-18);
     // momentum: pairwise forces, to round-off
@@ -211,7 +211,7 @@ fn a_gas_with_a_specific_heat_writes_its_temperature() {
     let with_cv = text.replace("gamma = 1.4 }", "gamma = 1.4, cv = 717.5 }");
     let mut scene = Scene::parse(&with_cv, Path::new("sod.toml")).unwrap();
     scene.particles.count = 200;
-    let outcome = simulation::run(&scene, |_, _| {}).unwrap();
+    let outcome = simulation::run(&scene, &mut |_, _| {}).unwrap();
     let last = outcome.snapshots.last().unwrap();
     let (name, temperature) = last.extra.last().unwrap();
     assert_eq!(name, "temperature");
@@ -221,7 +221,7 @@ fn a_gas_with_a_specific_heat_writes_its_temperature() {
     // without c_v there is no temperature column
     let mut plain = plain;
     plain.particles.count = 200;
-    let outcome = simulation::run(&plain, |_, _| {}).unwrap();
+    let outcome = simulation::run(&plain, &mut |_, _| {}).unwrap();
     assert!(outcome.snapshots[0].extra.is_empty());
     let bad = text.replace("gamma = 1.4 }", "gamma = 1.4, cv = -1.0 }");
     assert_eq!(
@@ -249,7 +249,7 @@ fn a_burn_lights_only_its_explosive() {
     let mut scene = Scene::parse(&text, Path::new("tnt_air.toml")).unwrap();
     (scene.end_time, scene.output_times) = (9e-6, Vec::new());
     scene.particles.count = 1000;
-    let outcome = simulation::run(&scene, |_, _| {}).expect("TNT next to air runs");
+    let outcome = simulation::run(&scene, &mut |_, _| {}).expect("TNT next to air runs");
     let last = outcome.snapshots.last().unwrap();
     let fraction = &last
         .extra

@@ -1,7 +1,7 @@
 //! A malformed or unphysical scene is a clear error naming the file, the key
 //! and the reason.
 
-mod common;
+use crate::common;
 
 use blastsph::scene::Scene;
 use std::path::Path;

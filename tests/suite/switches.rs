@@ -1,7 +1,7 @@
 //! The dissipation switches: where they raise their coefficient, where they
 //! leave it at its floor, and that switching keeps what the scheme conserves.
 
-mod common;
+use crate::common;
 
 use blastsph::effects::conduction::ConductionSpec;
 use blastsph::effects::conduction_switch::ConductionSwitchSpec;
@@ -11,7 +11,7 @@ use blastsph::simulation::{self, RunOutcome};
 use blastsph::snapshot::Snapshot;
 
 fn run(scene: &Scene) -> RunOutcome {
-    simulation::run(scene, |_, _| {}).unwrap()
+    simulation::run(scene, &mut |_, _| {}).unwrap()
 }
 
 fn with_viscosity_switch(mut scene: Scene, switch: ViscositySwitchSpec) -> Scene {

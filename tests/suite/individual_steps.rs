@@ -3,7 +3,7 @@
 //! run lands on its end time, steps far fewer particles, and stays close
 //! to the global-step run and to the similarity solution.
 
-mod common;
+use crate::common;
 
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, Summary};
@@ -15,7 +15,7 @@ fn run(mode: StepMode) -> Summary {
     let mut scene: Scene = common::scene("sedov.toml", 2000);
     scene.time_step.energy_tolerance = None;
     scene.time_step.mode = mode;
-    simulation::run(&scene, |_, _| {}).unwrap().summary
+    simulation::run(&scene, &mut |_, _| {}).unwrap().summary
 }
 
 #[test]
