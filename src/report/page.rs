@@ -201,7 +201,7 @@ pub fn publish(
 
 /// The page: the summary table, then every part's sections in the order
 /// given within it, the hard cases' table heading their part, and the
-/// performance section where one was measured.
+/// performance section (or where none was measured, how to measure it).
 pub fn page(sections: &[Section], performance: Option<&Performance>) -> String {
     let mut page = String::new();
     let _ = writeln!(page, "# blastsph verification report\n");
@@ -231,8 +231,16 @@ pub fn page(sections: &[Section], performance: Option<&Performance>) -> String {
             page.push_str(&section.markdown);
         }
     }
-    if let Some(performance) = performance {
-        performance::section(&mut page, performance);
+    match performance {
+        Some(performance) => performance::section(&mut page, performance),
+        None => {
+            let _ = writeln!(
+                page,
+                "# Performance\n\nNot measured yet: the smoke sweep reuses the last \
+                 measurement, and there is none; `cargo run --release --bin study -- --quick` \
+                 measures it.\n"
+            );
+        }
     }
     page
 }

@@ -505,7 +505,7 @@ fn rebuild_reports(files: &[PathBuf], tier: &TierFlags) -> Result<()> {
         let performance = jobs::read_performance();
         if performance.is_none() {
             eprintln!(
-                "{} not found: the report has no performance section (the main job measures it)",
+                "{} not found or unreadable: the report's performance section says how to measure it",
                 jobs::PERFORMANCE_FILE
             );
         }
