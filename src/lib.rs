@@ -57,6 +57,7 @@ pub mod domain;
 #[deny(missing_docs)]
 pub mod effects;
 pub mod exact;
+pub mod gauges;
 pub mod init;
 #[deny(missing_docs)]
 pub mod io;

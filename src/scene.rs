@@ -13,11 +13,13 @@ use std::path::{Path, PathBuf};
 
 mod blast;
 mod exact;
+mod gauge;
 mod region;
 mod shape;
 mod velocity;
 pub use blast::{Ambient, Blast};
 pub use exact::ExactTable;
+pub use gauge::{Gauge, MAX_GAUGES};
 pub use region::{ParticleState, Perturbation, Region};
 pub use shape::Shape;
 pub use velocity::{GreshoVortex, VelocityField};
@@ -66,6 +68,10 @@ pub struct Scene {
     /// dimensionless (as the Sod, Sedov and Noh scenes are).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub units: Option<Units>,
+    /// Points at which a run records p, ρ and v at every step
+    /// (`gauges.csv`) and derives the blast's arrival, peak and phases.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<Gauge>,
 }
 
 /// A system of units a scene may state its numbers in.
@@ -353,6 +359,7 @@ impl Scene {
         if let Some(blast) = &self.blast {
             blast.validate(self)?;
         }
+        gauge::validate(&self.gauges, self)?;
         Ok(())
     }
 

@@ -9,6 +9,7 @@ mod refined;
 use crate::domain::Domain;
 use crate::effects::{Context, Effect};
 use crate::exact::{self, ExactError, Reference};
+use crate::gauges::{self, GaugeSummary};
 use crate::init::{self, InitError};
 use crate::kernel::Kernel;
 use crate::memory;
@@ -131,6 +132,10 @@ pub struct Summary {
     /// the domain's centre c; none in 1D.
     #[serde(default)]
     pub angular_momentum_error: Option<f64>,
+    /// What each of the scene's gauges recorded of the blast (the samples
+    /// are `gauges.csv`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<GaugeSummary>,
     /// The lowest density and specific energy any particle had at any step.
     #[serde(default)]
     pub min_rho: f64,
@@ -189,6 +194,8 @@ pub struct RunOutcome {
     pub summary: Summary,
     /// One per output time, the last at the end time.
     pub snapshots: Vec<Snapshot>,
+    /// Every gauge's samples, one per step (and one before the first).
+    pub gauges: Vec<gauges::Record>,
 }
 
 /// Runs `scene` on the current rayon pool; `progress(t, steps)` follows the
@@ -258,9 +265,16 @@ fn run_in<const D: usize>(
     let start = Invariants::of(&solver);
     let mut snapshots = Vec::new();
     let mut history = Vec::new();
+    let mut gauges = gauges::Recorder::new(&scene.gauges);
+    let sample = |gauges: &mut gauges::Recorder<D>, s: &Solver<D>| {
+        let config = s.config();
+        gauges.record(s.time(), s.particles(), &config.kernel, &config.domain);
+    };
+    sample(&mut gauges, &solver);
     for t in scene.snapshot_times() {
         let advanced = solver.advance_to(t, |s| {
             progress(s.time(), s.steps());
+            sample(&mut gauges, s);
             if s.steps().is_power_of_two() {
                 history.push(start.energy_sample(s));
             }
@@ -268,6 +282,8 @@ fn run_in<const D: usize>(
         if let Err(breakdown) = advanced {
             // what the run passed through up to the stop, for the report
             let mut summary = Summary::of(scene, &solver, &start, spacing, warnings, None, &[]);
+            let gauges = gauges.records();
+            summary.gauges = gauges.iter().map(GaugeSummary::of).collect();
             summary.energy_history = history;
             summary.setup_seconds = setup_seconds;
             summary.solve_seconds = stepping.elapsed().as_secs_f64();
@@ -276,7 +292,11 @@ fn run_in<const D: usize>(
             return Err(RunError::Stopped {
                 scene: scene.name.clone(),
                 breakdown,
-                outcome: Box::new(RunOutcome { summary, snapshots }),
+                outcome: Box::new(RunOutcome {
+                    summary,
+                    snapshots,
+                    gauges,
+                }),
             });
         }
         snapshots.push(snapshot_of(t, &solver));
@@ -301,6 +321,8 @@ fn run_in<const D: usize>(
     summary.solve_seconds = solve_seconds;
     summary.wall_seconds = setup_seconds + solve_seconds;
     summary.energy_history = history;
+    let gauges = gauges.records();
+    summary.gauges = gauges.iter().map(GaugeSummary::of).collect();
     if let Some((quantity, value)) = non_finite_measure(&summary) {
         return Err(RunError::NonFinite {
             scene: scene.name.clone(),
@@ -308,7 +330,11 @@ fn run_in<const D: usize>(
             value,
         });
     }
-    Ok(RunOutcome { summary, snapshots })
+    Ok(RunOutcome {
+        summary,
+        snapshots,
+        gauges,
+    })
 }
 
 /// The first L1 error that is not finite, by name: no NaN is written as
@@ -451,6 +477,7 @@ impl Summary {
             momentum_change: momentum_change.0.to_vec(),
             wall_impulse: ledger.wall_impulse.0.to_vec(),
             angular_momentum_error,
+            gauges: Vec::new(),
             min_rho: ledger.min_rho,
             min_e: ledger.min_e,
             stopped: None,

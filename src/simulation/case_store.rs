@@ -6,6 +6,7 @@
 //! before they run it, so that no two write one case.
 
 use super::{RunOutcome, Summary, CODE_HASH};
+use crate::gauges;
 use crate::io::{self, WriteError};
 use crate::output::{self, SnapshotError};
 use crate::scene::Scene;
@@ -39,7 +40,31 @@ pub fn read(folder: &Path, scene: &Scene) -> Option<RunOutcome> {
         .map(|(k, &t)| output::read_snapshot_csv(&snapshot_path(folder, k), t))
         .collect::<Result<Vec<Snapshot>, _>>()
         .ok()?;
-    Some(RunOutcome { summary, snapshots })
+    let gauges = match scene.gauges.is_empty() {
+        true => Vec::new(),
+        false => {
+            let text = std::fs::read(folder.join(GAUGES_FILE)).ok()?;
+            gauges::records_from_csv(&text, &scene.gauges, scene.dim)?
+        }
+    };
+    Some(RunOutcome {
+        summary,
+        snapshots,
+        gauges,
+    })
+}
+
+/// The gauges' samples beside a run's summary.
+pub const GAUGES_FILE: &str = "gauges.csv";
+
+/// Writes the gauges' samples of `outcome` (if the scene has gauges) into `folder`.
+pub fn write_gauges(folder: &Path, outcome: &RunOutcome) -> Result<(), SnapshotError> {
+    if outcome.gauges.is_empty() {
+        return Ok(());
+    }
+    let text =
+        gauges::records_csv(&outcome.gauges, outcome.summary.dim).map_err(SnapshotError::Encode)?;
+    Ok(io::write_atomic(&folder.join(GAUGES_FILE), &text)?)
 }
 
 /// Keeps `outcome` in `folder`, each file written atomically.
@@ -47,6 +72,7 @@ pub fn write(folder: &Path, outcome: &RunOutcome) -> Result<(), SnapshotError> {
     for (k, snapshot) in outcome.snapshots.iter().enumerate() {
         output::write_snapshot_csv(&snapshot_path(folder, k), snapshot)?;
     }
+    write_gauges(folder, outcome)?;
     Ok(io::write_json(
         &folder.join("summary.json"),
         &outcome.summary,

@@ -27,7 +27,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
         ],
     ),
     ("input", &["scene", "init"]),
-    ("analysis", &["exact", "metrics"]),
+    ("analysis", &["exact", "gauges", "metrics"]),
     (
         "harness",
         &[

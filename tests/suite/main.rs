@@ -10,6 +10,7 @@ mod effect_contract;
 mod equilibrium;
 mod fuzz_scene;
 mod gate;
+mod gauges;
 mod glass;
 mod hard_cases;
 mod individual_steps;

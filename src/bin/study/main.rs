@@ -574,6 +574,7 @@ fn run_scene(
     let outcome = result.with_context(|| path.display().to_string())?;
     let last = outcome.snapshots.last().context("no snapshot")?;
     output::write_snapshot_csv(&out.join("final.csv"), last)?;
+    simulation::case_store::write_gauges(&out, &outcome)?;
     if vtk {
         vtk::write_series(&out, &outcome.snapshots)?;
     }

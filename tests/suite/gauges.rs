@@ -1,0 +1,280 @@
+//! Pressure gauges: the interpolation is exact on a uniform state in every
+//! dimension, the phases read off a record match closed forms, and a gauge
+//! in Sod's tube sees the exact shock arrive.
+
+use crate::common;
+
+use blastsph::domain::{Boundary, Domain};
+use blastsph::exact::riemann::{Primitive, RiemannProblem};
+use blastsph::gauges::{self, GaugeSummary, Phase, Record, Sample};
+use blastsph::kernel::{Kernel, KernelKind};
+use blastsph::particles::Particles;
+use blastsph::scene::Gauge;
+use blastsph::simulation;
+use blastsph::space::Vector;
+use std::path::Path;
+use std::process::Command;
+
+/// A periodic unit box of a lattice of n per axis, at ρ = 2, p = 3, v = (0.5, …).
+fn uniform_box<const D: usize>(n: usize) -> (Particles<D>, Domain<D>) {
+    let dx = 1.0 / n as f64;
+    let count = n.pow(D as u32);
+    let x: Vec<Vector<D>> = (0..count)
+        .map(|i| {
+            let mut x = Vector::zero();
+            for k in 0..D {
+                x[k] = ((i / n.pow(k as u32)) % n) as f64 * dx + 0.5 * dx;
+            }
+            x
+        })
+        .collect();
+    let mut v = Vector::zero();
+    v[0] = 0.5;
+    let mass = 2.0 * dx.powi(D as i32);
+    let mut particles = Particles::new(
+        x,
+        vec![v; count],
+        vec![mass; count],
+        vec![1.0; count],
+        vec![1.3 * dx; count],
+    );
+    particles.rho = vec![2.0; count];
+    particles.p = vec![3.0; count];
+    let domain = Domain {
+        lower: Vector::zero(),
+        upper: Vector::from_slice(&[1.0; D]),
+        boundary: [Boundary::Periodic; D],
+    };
+    (particles, domain)
+}
+
+fn assert_uniform<const D: usize>(n: usize) {
+    let (particles, domain) = uniform_box::<D>(n);
+    let kernel = Kernel::<D>::new(KernelKind::Cubic);
+    // off the lattice, and across the periodic seam
+    for at in [0.37, 0.999] {
+        let position = Vector::from_slice(&[at; D]);
+        let s = gauges::sample(&position, 0.5, &particles, &kernel, &domain).unwrap();
+        assert_eq!(s.t, 0.5);
+        assert!((s.rho - 2.0).abs() < 1e-12, "{D}D rho {}", s.rho);
+        assert!((s.p - 3.0).abs() < 1e-12, "{D}D p {}", s.p);
+        assert!((s.v[0] - 0.5).abs() < 1e-12 && s.v[1..].iter().all(|v| v.abs() < 1e-12));
+    }
+}
+
+#[test]
+fn a_gauge_in_a_uniform_state_reads_it_exactly_in_every_dimension() {
+    assert_uniform::<1>(50);
+    assert_uniform::<2>(20);
+    assert_uniform::<3>(10);
+}
+
+#[test]
+fn a_gauge_no_particle_reaches_has_no_sample() {
+    let (particles, _) = uniform_box::<1>(10);
+    let open = Domain {
+        lower: Vector::from_slice(&[-5.0]),
+        upper: Vector::from_slice(&[5.0]),
+        boundary: [Boundary::Open],
+    };
+    let kernel = Kernel::<1>::new(KernelKind::Cubic);
+    let far = Vector::from_slice(&[-3.0]);
+    assert_eq!(gauges::sample(&far, 0.0, &particles, &kernel, &open), None);
+}
+
+/// A record of p(t) = 1 + dp(t) sampled every dt up to `end`.
+fn record(dp: impl Fn(f64) -> f64, dt: f64, end: f64) -> Record {
+    let steps = (end / dt).round() as usize;
+    Record {
+        name: "g".into(),
+        position: vec![0.0],
+        samples: (0..=steps)
+            .map(|k| {
+                let t = k as f64 * dt;
+                Sample {
+                    t,
+                    rho: 1.0,
+                    p: 1.0 + dp(t),
+                    v: vec![0.0],
+                }
+            })
+            .collect(),
+    }
+}
+
+#[test]
+fn a_sine_pulse_gives_both_phases_in_closed_form() {
+    // dp = A sin(2π (t − t0)/P) for one period from t0, then zero
+    let (a, period, t0) = (0.4, 2.0, 1.0);
+    let dp = |t: f64| {
+        let phase = (t - t0) / period;
+        if (0.0..1.0).contains(&phase) {
+            a * (2.0 * std::f64::consts::PI * phase).sin()
+        } else {
+            0.0
+        }
+    };
+    let summary = GaugeSummary::of(&record(dp, 1e-4, 5.0));
+    assert_eq!(summary.phase, Phase::Complete);
+    assert_eq!(summary.ambient_pressure, 1.0);
+    let close = |x: Option<f64>, expected: f64, what: &str| {
+        let x = x.unwrap_or_else(|| panic!("{what} missing"));
+        assert!(
+            (x - expected).abs() < 1e-6,
+            "{what}: {x} against {expected}"
+        );
+    };
+    close(summary.peak_overpressure, a, "peak");
+    close(summary.peak_time, t0 + 0.25 * period, "peak time");
+    // half the peak is reached a twelfth of a period in (sin = 1/2)
+    close(summary.arrival_time, t0 + period / 12.0, "arrival");
+    let lobe = a * period / std::f64::consts::PI;
+    close(summary.positive_impulse, lobe, "positive impulse");
+    close(
+        summary.positive_duration,
+        period / 2.0 - period / 12.0,
+        "positive duration",
+    );
+    close(summary.negative_peak, -a, "negative peak");
+    close(summary.negative_impulse, -lobe, "negative impulse");
+    close(summary.negative_duration, period / 2.0, "negative duration");
+}
+
+#[test]
+fn a_friedlander_wave_has_its_impulse_and_a_negative_phase_still_open() {
+    // dp = Ps (1 − τ/T) exp(−bτ/T), τ = t − ta: never back to zero from below
+    let (ps, big_t, b, ta) = (2.0, 0.5, 1.5, 0.25);
+    let dp = |t: f64| {
+        let tau = t - ta;
+        if tau < 0.0 {
+            0.0
+        } else {
+            ps * (1.0 - tau / big_t) * (-b * tau / big_t).exp()
+        }
+    };
+    let summary = GaugeSummary::of(&record(dp, 1e-5, 3.0));
+    assert_eq!(summary.phase, Phase::Negative);
+    // the jump lies within one sample interval
+    assert!((summary.arrival_time.unwrap() - ta).abs() <= 1e-5);
+    assert!((summary.peak_overpressure.unwrap() - ps).abs() < 1e-4 * ps);
+    let impulse = ps * big_t * (1.0 / b - (1.0 - (-b).exp()) / (b * b));
+    let measured = summary.positive_impulse.unwrap();
+    assert!(
+        (measured - impulse).abs() < 1e-4 * impulse,
+        "{measured} against {impulse}"
+    );
+    assert!((summary.positive_duration.unwrap() - big_t).abs() < 2e-5);
+    // the negative phase has not ended: reported as absent, not as zero
+    assert_eq!(
+        (
+            summary.negative_peak,
+            summary.negative_impulse,
+            summary.negative_duration
+        ),
+        (None, None, None)
+    );
+}
+
+#[test]
+fn a_gauge_the_shock_never_reached_says_so() {
+    let summary = GaugeSummary::of(&record(|t| 1e-4 * t, 1e-2, 1.0));
+    assert_eq!(summary.phase, Phase::NotReached);
+    assert_eq!(
+        (summary.arrival_time, summary.peak_overpressure),
+        (None, None)
+    );
+}
+
+#[test]
+fn the_samples_read_back_from_their_csv() {
+    let gauges = [Gauge {
+        name: "g".into(),
+        position: vec![0.0],
+    }];
+    let records = vec![record(|t| t * t, 0.1, 1.0)];
+    let text = gauges::records_csv(&records, 1).unwrap();
+    assert_eq!(gauges::records_from_csv(&text, &gauges, 1), Some(records));
+    assert_eq!(gauges::records_from_csv(&text, &gauges, 2), None);
+}
+
+/// Sod's tube with a gauge at x = 0.3, which the shock passes at
+/// t = 0.3 / S (S ≈ 1.752), and one at x = −0.3, which the rarefaction's
+/// head (speed −c_L ≈ −1.183) reaches only after the end time 0.2.
+fn sod_with_gauges() -> String {
+    common::scene_text("sod.toml")
+        + "\n[[gauges]]\nname = \"right\"\nposition = [0.3]\n\
+           \n[[gauges]]\nname = \"left\"\nposition = [-0.3]\n"
+}
+
+#[test]
+fn a_gauge_in_sods_tube_sees_the_exact_shock_arrive() {
+    let scene = simulation::parse_scene(&sod_with_gauges(), Path::new("sod.toml")).unwrap();
+    let outcome = simulation::run(&scene, &mut |_, _| {}).unwrap();
+    assert_eq!(outcome.gauges.len(), 2);
+    assert_eq!(
+        outcome.gauges[0].samples.len() as u64,
+        outcome.summary.steps + 1
+    );
+    let left = Primitive {
+        rho: 1.0,
+        v: 0.0,
+        p: 1.0,
+    };
+    let right = Primitive {
+        rho: 0.125,
+        v: 0.0,
+        p: 0.1,
+    };
+    let star = RiemannProblem::new(left, right, 1.4, 0.0).unwrap().star();
+    // mass conservation across the right-moving shock
+    let shock_speed = star.rho_right * star.v / (star.rho_right - right.rho);
+    let [g_right, g_left] = &outcome.summary.gauges[..] else {
+        panic!("two gauges")
+    };
+    assert_eq!(g_right.phase, Phase::Positive);
+    assert!((g_right.ambient_pressure - 0.1).abs() < 1e-9);
+    let arrival = g_right.arrival_time.unwrap();
+    // the shock is spread over a few smoothing lengths of the shocked gas
+    let h = 1.2 * 0.5 / (800.0 / 9.0) / 4.0;
+    assert!(
+        (arrival - 0.3 / shock_speed).abs() < 3.0 * h / shock_speed,
+        "arrival {arrival} against {}",
+        0.3 / shock_speed
+    );
+    let peak = g_right.peak_overpressure.unwrap();
+    let exact = star.p - 0.1;
+    assert!(
+        (peak - exact).abs() < 0.03 * exact,
+        "peak {peak} against {exact}"
+    );
+    // the positive phase lasts past the end time: no impulse is claimed
+    assert_eq!(g_right.positive_impulse, None);
+    assert_eq!(g_left.phase, Phase::NotReached);
+}
+
+#[test]
+fn a_run_writes_its_gauges_csv_and_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("sod.toml");
+    std::fs::write(&scene, sod_with_gauges()).unwrap();
+    let out = dir.path().join("out");
+    let status = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--particles",
+            "200",
+            "--no-vtk",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{status:?}");
+    let csv = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+    assert!(csv.starts_with("gauge,t,rho,p,vx\n"), "{}", &csv[..40]);
+    assert!(csv.lines().filter(|l| l.starts_with("right,")).count() > 100);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["gauges"][0]["name"], "right");
+    assert_eq!(summary["gauges"][1]["phase"], "not_reached");
+}
