@@ -5,7 +5,7 @@
 use crate::common;
 
 use blastsph::domain::{Boundary, Domain};
-use blastsph::exact::riemann::{Primitive, RiemannProblem};
+use blastsph::exact::riemann::RiemannProblem;
 use blastsph::gauges::{self, GaugeSummary, Phase, Record, Sample};
 use blastsph::kernel::{Kernel, KernelKind};
 use blastsph::particles::Particles;
@@ -215,16 +215,7 @@ fn a_gauge_in_sods_tube_sees_the_exact_shock_arrive() {
         outcome.gauges[0].samples.len() as u64,
         outcome.summary.steps + 1
     );
-    let left = Primitive {
-        rho: 1.0,
-        v: 0.0,
-        p: 1.0,
-    };
-    let right = Primitive {
-        rho: 0.125,
-        v: 0.0,
-        p: 0.1,
-    };
+    let (left, right) = common::sod_states();
     let star = RiemannProblem::new(left, right, 1.4, 0.0).unwrap().star();
     // mass conservation across the right-moving shock
     let shock_speed = star.rho_right * star.v / (star.rho_right - right.rho);

@@ -2,22 +2,13 @@
 
 use crate::common;
 
-use blastsph::exact::riemann::{Primitive, RiemannProblem};
+use blastsph::exact::riemann::RiemannProblem;
 use blastsph::metrics::fit_power_law;
 use blastsph::simulation;
 
 #[test]
 fn exact_solver_gives_toros_star_state_for_sod() {
-    let left = Primitive {
-        rho: 1.0,
-        v: 0.0,
-        p: 1.0,
-    };
-    let right = Primitive {
-        rho: 0.125,
-        v: 0.0,
-        p: 0.1,
-    };
+    let (left, right) = common::sod_states();
     let star = RiemannProblem::new(left, right, 1.4, 0.0).unwrap().star();
     assert!((star.p - 0.30313).abs() < 5e-6, "p* = {}", star.p);
     assert!((star.v - 0.92745).abs() < 5e-6, "u* = {}", star.v);

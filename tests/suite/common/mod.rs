@@ -3,6 +3,7 @@
 use blastsph::domain::{Boundary, Domain};
 use blastsph::effects::smoothing::AdaptiveSmoothingSpec;
 use blastsph::effects::{Context, EffectsSpec, Registered};
+use blastsph::exact::riemann::Primitive;
 use blastsph::kernel::{Kernel, KernelKind};
 use blastsph::materials::{Eos, IdealGas, MaterialSpec, Materials};
 use blastsph::particles::Particles;
@@ -83,4 +84,10 @@ pub fn ideal_gas(gamma: f64) -> Materials {
         eos: Eos::IdealGas(IdealGas { gamma, cv: None }),
     }])
     .expect("a valid gas")
+}
+
+/// Sod's left and right states (ρ, v, p), γ = 1.4.
+pub fn sod_states() -> (Primitive, Primitive) {
+    let state = |rho, p| Primitive { rho, v: 0.0, p };
+    (state(1.0, 1.0), state(0.125, 0.1))
 }
