@@ -58,6 +58,8 @@ pub mod domain;
 pub mod effects;
 pub mod exact;
 pub mod gauges;
+#[deny(missing_docs)]
+pub mod geometry;
 pub mod init;
 #[deny(missing_docs)]
 pub mod io;

@@ -3,6 +3,7 @@
 
 use crate::domain::Boundary;
 use crate::effects::{Context, EffectsSpec, FileError};
+use crate::geometry::Geometry;
 use crate::kernel::KernelKind;
 use crate::materials::{Explosive, MaterialSpec, Materials};
 use crate::solver::{StepMode, TimeStepControl};
@@ -20,7 +21,7 @@ mod velocity;
 pub use blast::{Ambient, Blast};
 pub use exact::ExactTable;
 pub use gauge::{Gauge, MAX_GAUGES};
-pub use region::{ParticleState, Perturbation, Region};
+pub use region::{ParticleState, Perturbation, Region, MAX_GRADING, MAX_SPACING_JUMP};
 pub use shape::Shape;
 pub use velocity::{GreshoVortex, VelocityField};
 
@@ -44,6 +45,10 @@ pub struct Scene {
     pub name: String,
     /// 1, 2 or 3.
     pub dim: usize,
+    /// What a 1D line stands for: slabs (the default), or the radius of a
+    /// cylinder or a sphere (`geometry::Geometry`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub geometry: Geometry,
     pub end_time: f64,
     /// Times at which snapshots are taken; the end time is always one.
     #[serde(default)]
@@ -232,6 +237,10 @@ impl Scene {
             if let Some(spacing) = &mut region.spacing {
                 *spacing /= ratio.powf(1.0 / dim);
             }
+            // the same growth per unit length, over `ratio` times the cells
+            if let Some(grading) = &mut region.grading {
+                *grading = grading.powf(1.0 / ratio);
+            }
         }
         self.particles.count = n;
     }
@@ -313,6 +322,7 @@ impl Scene {
             );
         }
         self.domain.validate(self.dim)?;
+        self.validate_geometry()?;
         if self.particles.count == 0 {
             return fail("particles.count", "must be at least 1 (got 0)".into());
         }
@@ -360,6 +370,73 @@ impl Scene {
             blast.validate(self)?;
         }
         gauge::validate(&self.gauges, self)?;
+        Ok(())
+    }
+
+    /// The dimension of the space the scene stands for: its own, or that
+    /// of a 1D line's cylinder or sphere.
+    pub fn symmetry_dim(&self) -> usize {
+        match self.geometry {
+            Geometry::Planar => self.dim,
+            curvilinear => curvilinear.exponent(),
+        }
+    }
+
+    /// Whether the scene is a planar 1D line (a slab), as the shock-tube
+    /// and detonation references describe.
+    pub fn is_planar_line(&self) -> bool {
+        self.dim == 1 && self.geometry == Geometry::Planar
+    }
+
+    /// A cylinder's or a sphere's radius: 1D, from r = 0 (the centre, a
+    /// mirror) to an outer end that is open or a wall, with one step for
+    /// all particles (the centre's mirrors are made for all at once).
+    fn validate_geometry(&self) -> Result<(), (String, String)> {
+        if !self.geometry.is_curvilinear() {
+            return Ok(());
+        }
+        let fail = |key: &str, reason: String| Err((key.to_string(), reason));
+        if self.dim != 1 {
+            return fail(
+                "geometry",
+                format!(
+                    "cylindrical and spherical symmetry are for 1D scenes, whose x is the \
+                     radius (dim = {})",
+                    self.dim
+                ),
+            );
+        }
+        if self.domain.lower[0] != 0.0 {
+            return fail(
+                "domain.lower",
+                format!(
+                    "a cylindrical or spherical line is a radius and starts at r = 0 (got {})",
+                    self.domain.lower[0]
+                ),
+            );
+        }
+        if self.domain.boundary[0] == Boundary::Periodic {
+            return fail(
+                "domain.boundary",
+                "the centre of a radius is a mirror; its outer end may be \"open\" or a \
+                 \"wall\", not periodic"
+                    .into(),
+            );
+        }
+        if self.particles.arrangement == Arrangement::Glass {
+            return fail(
+                "particles.arrangement",
+                "a radius is laid out as a lattice: its shells are evenly spaced".into(),
+            );
+        }
+        if self.time_step.mode == StepMode::Individual {
+            return fail(
+                "time_step.mode",
+                "individual steps need planar geometry: the centre's mirrors are made for \
+                 every particle at once"
+                    .into(),
+            );
+        }
         Ok(())
     }
 
@@ -445,10 +522,10 @@ impl Scene {
             .iter()
             .map(|(_, region)| {
                 let volume = region.box_volume();
-                let spacing = region.own_spacing(volume, self.dim).expect("set");
-                volume / spacing.powi(self.dim as i32)
+                region.own_count(volume, self.dim).expect("set")
             })
             .sum();
+        self.validate_spacing_jumps(&boxes)?;
         let count = self.particles.count as f64;
         if !((total - count).abs() <= 0.1 * count) {
             return Err((
@@ -458,6 +535,40 @@ impl Scene {
                      particles.count must be their total (got {count})"
                 ),
             ));
+        }
+        Ok(())
+    }
+}
+
+impl Scene {
+    /// On a 1D line, a graded region's end cells within MAX_SPACING_JUMP of
+    /// its neighbours' (`boxes`: every one sets its own spacing).
+    fn validate_spacing_jumps(&self, boxes: &[(usize, &Region)]) -> Result<(), (String, String)> {
+        if self.dim != 1 {
+            return Ok(());
+        }
+        let mut sorted = boxes.to_vec();
+        sorted.sort_by(|a, b| a.1.lower[0].total_cmp(&b.1.lower[0]));
+        for pair in sorted.windows(2) {
+            let ((r, below), (s, above)) = (pair[0], pair[1]);
+            if below.grading.is_none() && above.grading.is_none() {
+                continue;
+            }
+            let (Some((_, last)), Some((first, _))) = (below.end_cells(), above.end_cells()) else {
+                continue;
+            };
+            let jump = (last / first).max(first / last);
+            if jump > MAX_SPACING_JUMP {
+                let graded = if below.grading.is_some() { r } else { s };
+                return Err((
+                    format!("regions[{graded}].grading"),
+                    format!(
+                        "regions[{r}] ends with cells {last:.3e} wide and regions[{s}] starts \
+                         with {first:.3e}: a jump of {jump:.2}, over the {MAX_SPACING_JUMP} \
+                         the kernel tolerates"
+                    ),
+                ));
+            }
         }
         Ok(())
     }

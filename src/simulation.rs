@@ -519,6 +519,7 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
         eta: scene.kernel.eta,
         materials: scene.materials(),
         time_step: scene.time_step,
+        geometry: scene.geometry,
     };
     let init::Initial {
         mut particles,

@@ -67,19 +67,20 @@ pub struct ConductionSum {
 }
 
 impl Conduction {
-    /// The pair's contribution to du_i/dt per unit m_j, with coefficient `alpha`.
+    /// The pair's contribution to du_i/dt per unit m_j, with coefficient
+    /// `alpha`: the signal speed √(|Δp|/ρ̄) from the mean density, the sum
+    /// weighed by the kernel's (the same but on a radius, where it is the
+    /// line density).
     #[inline]
-    pub fn pair_rate(
+    fn pair_rate(
         alpha: f64,
-        e_i: f64,
-        e_j: f64,
-        p_i: f64,
-        p_j: f64,
-        rho_mean: f64,
+        (e_i, e_j): (f64, f64),
+        (p_i, p_j): (f64, f64),
+        (rho_mean, kernel_rho_mean): (f64, f64),
         f_mean: f64,
     ) -> f64 {
         let signal = ((p_i - p_j).abs() / rho_mean).sqrt();
-        alpha * signal * (e_i - e_j) * f_mean / rho_mean
+        alpha * signal * (e_i - e_j) * f_mean / kernel_rho_mean
     }
 }
 
@@ -114,12 +115,19 @@ impl Effect for Conduction {
         let (i, j) = (pair.i, pair.j);
         let f_mean = 0.5 * (pair.f_i + pair.f_j);
         let rho_mean = 0.5 * (p.rho[i] + p.rho[j]);
+        let kernel_rho_mean = 0.5 * (pair.kernel_rho[i] + pair.kernel_rho[j]);
         let alpha = self
             .switch
             .as_ref()
             .map_or(self.alpha, |switch| switch.pair_alpha(pair));
-        sum.rate +=
-            p.m[j] * Self::pair_rate(alpha, p.e[i], p.e[j], p.p[i], p.p[j], rho_mean, f_mean);
+        sum.rate += p.m[j]
+            * Self::pair_rate(
+                alpha,
+                (p.e[i], p.e[j]),
+                (p.p[i], p.p[j]),
+                (rho_mean, kernel_rho_mean),
+                f_mean,
+            );
         sum.pairs += 1;
         if let Some(switch) = &self.switch {
             switch.pair(pair, &mut sum.laplacian);

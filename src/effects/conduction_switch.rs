@@ -96,7 +96,7 @@ impl ConductionSwitch {
     pub fn pair<const D: usize>(&self, pair: &Pair<D>, sum: &mut f64) {
         let p = pair.particles;
         let j = pair.j;
-        *sum += 2.0 * p.m[j] / p.rho[j] * (p.e[pair.i] - p.e[j]) * pair.f_i / pair.r;
+        *sum += 2.0 * p.m[j] / pair.kernel_rho[j] * (p.e[pair.i] - p.e[j]) * pair.f_i / pair.r;
     }
 
     /// Keeps particle i's ∇²u.

@@ -128,8 +128,13 @@ pub struct Pair<'a, const D: usize> {
     pub j: usize,
     /// c_i and ρ_i, read once per particle rather than once per pair.
     pub c_i: f64,
-    /// ρ_i, read once per particle like c_i.
+    /// ρ_i as the kernel sums gave it (`kernel_rho[i]`), read once per
+    /// particle like c_i.
     pub rho_i: f64,
+    /// Per particle, the density the kernel sums gave: ρ itself in planar
+    /// geometry, the line density ĝ ρ on a radius (`solver::curvilinear`).
+    /// Pair terms weigh with it, as the pressure terms do.
+    pub kernel_rho: &'a [f64],
     /// r = |x_i − x_j|, the pair's distance.
     pub r: f64,
     /// r̂_ij = (x_i − x_j)/r.

@@ -107,7 +107,13 @@ impl Effect for Viscosity {
                 .switch
                 .as_ref()
                 .map_or(self.alpha, |switch| switch.pair_alpha(pair));
-            let pi = self.pi(alpha, pair.w, c_i, c_j, 0.5 * (pair.rho_i + p.rho[pair.j]));
+            let pi = self.pi(
+                alpha,
+                pair.w,
+                c_i,
+                c_j,
+                0.5 * (pair.rho_i + pair.kernel_rho[pair.j]),
+            );
             let viscous = pi * 0.5 * (pair.f_i + pair.f_j);
             force.push += viscous;
             force.heat += 0.5 * viscous;

@@ -60,6 +60,12 @@ pub fn fit_from(scene: &Scene, fit_from: f64) -> Result<(), (String, String)> {
 /// The centre of a radial solution: one finite entry per axis, inside the domain.
 pub fn center(scene: &Scene, center: &[f64]) -> Result<(), (String, String)> {
     check_axes(center, scene.dim, "exact.center")?;
+    if scene.geometry.is_curvilinear() && center[0] != 0.0 {
+        return fail(
+            "exact.center",
+            format!("on a radius the centre is r = 0 (got {center:?})"),
+        );
+    }
     if !scene.domain.contains(center) {
         return fail(
             "exact.center",

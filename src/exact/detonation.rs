@@ -42,8 +42,8 @@ impl ExactKind for DetonationSpec {
             dim: scene.dim,
             materials,
         };
-        if scene.dim != 1 {
-            return fail("exact.kind", "detonation needs a 1D scene");
+        if !scene.is_planar_line() {
+            return fail("exact.kind", "detonation needs a planar 1D scene");
         }
         let (explosive, id) = scene
             .detonation_explosive(&context)

@@ -13,6 +13,7 @@ pub mod checks;
 pub mod cj;
 pub mod detonation;
 mod dormand_prince;
+pub mod kingery_bulmash;
 pub mod noh;
 pub mod noh_implosion;
 pub mod print;

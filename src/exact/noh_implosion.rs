@@ -81,7 +81,7 @@ impl ExactKind for NohSpec {
         let solution = NohSolution {
             gamma: gamma(region, &scene.materials())
                 .ok_or_else(|| unsuited("Noh", "an ideal gas"))?,
-            dim: scene.dim,
+            dim: scene.symmetry_dim(),
             rho0: region.rho,
             speed: self.speed.unwrap_or(1.0),
         };

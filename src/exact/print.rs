@@ -5,6 +5,7 @@
 //! naming what made it so.
 
 use super::cj::{plateau_summary, TaylorWave};
+use super::kingery_bulmash::FreeAirBlast;
 use super::riemann_eos::EosRiemannProblem;
 use super::sedov::SedovSolution;
 use super::znd::ZndSolution;
@@ -168,6 +169,32 @@ pub fn sedov(
             (rho2, v2, p2)
         }
     })
+}
+
+/// The Kingery–Bulmash figures of a free-air burst, one per line with its
+/// SI unit, or as JSON (SI) with `summary`.
+pub fn kingery_bulmash(
+    out: &mut dyn Write,
+    blast: &FreeAirBlast,
+    summary: bool,
+) -> Result<(), PrintError> {
+    if summary {
+        let json = serde_json::to_value(blast).map_err(|e| PrintError::Output(e.to_string()))?;
+        return write_json(out, &json);
+    }
+    let lines = [
+        ("scaled distance Z", blast.scaled_distance, "m/kg^(1/3)"),
+        ("peak incident overpressure", blast.overpressure, "Pa"),
+        ("positive-phase impulse", blast.impulse, "Pa s"),
+        ("arrival time", blast.arrival, "s"),
+        ("positive-phase duration", blast.duration, "s"),
+    ];
+    let text: String = lines
+        .iter()
+        .map(|(name, value, unit)| format!("{name:<28} {value:.6e} {unit}\n"))
+        .collect();
+    out.write_all(text.as_bytes())
+        .map_err(|e| PrintError::Output(e.to_string()))
 }
 
 /// The CJ state and the plateau behind the Taylor wave, as JSON.

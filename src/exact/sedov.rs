@@ -81,47 +81,9 @@
 use super::dormand_prince::{
     dormand_prince, step_factor_after_acceptance, step_factor_after_rejection,
 };
-use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// Planar, cylindrical or spherical symmetry.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Geometry {
-    Planar,
-    Cylindrical,
-    Spherical,
-}
-
-impl Geometry {
-    /// The geometry exponent `j`: 1, 2 or 3.
-    pub fn exponent(self) -> usize {
-        match self {
-            Geometry::Planar => 1,
-            Geometry::Cylindrical => 2,
-            Geometry::Spherical => 3,
-        }
-    }
-
-    /// The geometry of a blast in `dim` space dimensions.
-    pub fn from_dim(dim: usize) -> Option<Self> {
-        match dim {
-            1 => Some(Geometry::Planar),
-            2 => Some(Geometry::Cylindrical),
-            3 => Some(Geometry::Spherical),
-            _ => None,
-        }
-    }
-
-    /// `σ_j` in `dV = σ_j r^(j−1) dr`; 1 for a planar half space.
-    fn measure(self) -> f64 {
-        match self {
-            Geometry::Planar => 1.0,
-            Geometry::Cylindrical => 2.0 * PI,
-            Geometry::Spherical => 4.0 * PI,
-        }
-    }
-}
+pub use crate::geometry::Geometry;
 
 /// Why a Sedov solution cannot be built.
 #[derive(Debug, thiserror::Error, PartialEq)]

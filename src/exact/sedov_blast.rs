@@ -45,8 +45,8 @@ impl ExactKind for SedovSpec {
         }
         // r_shock ≈ (E t² / ρ)^(1/(D+2)): the similarity scaling, with α ≈ 1
         let rho = scene.regions[0].rho;
-        let r_shock =
-            (blast.energy * scene.end_time.powi(2) / rho).powf(1.0 / (scene.dim + 2) as f64);
+        let r_shock = (blast.energy * scene.end_time.powi(2) / rho)
+            .powf(1.0 / (scene.symmetry_dim() + 2) as f64);
         analysis_width(scene, analysis_radius * r_shock, "exact.analysis_radius")
     }
 
@@ -58,10 +58,10 @@ impl ExactKind for SedovSpec {
             .blast
             .as_ref()
             .ok_or_else(|| unsuited("Sedov", "a blast"))?;
-        let geometry = Geometry::from_dim(scene.dim)
+        let geometry = Geometry::from_dim(scene.symmetry_dim())
             .ok_or_else(|| unsuited("Sedov", "a dimension of 1, 2 or 3"))?;
-        // A 1D blast drives two planar waves; the planar solution's E is one half space's.
-        let energy = if scene.dim == 1 {
+        // A planar 1D blast drives two waves; the planar solution's E is one half space's.
+        let energy = if scene.is_planar_line() {
             0.5 * blast.energy
         } else {
             blast.energy

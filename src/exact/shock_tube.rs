@@ -39,13 +39,13 @@ impl ExactKind for ShockTubeSpec {
 
     fn check(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
         let (lower, upper) = (self.analysis_lower, self.analysis_upper);
-        if scene.dim != 1
+        if !scene.is_planar_line()
             || scene.regions.len() != 2
             || !scene.regions.iter().all(|r| fluid(r, materials).is_some())
         {
             return fail(
                 "exact.kind",
-                "riemann needs a 1D scene with exactly two regions, each of an ideal gas \
+                "riemann needs a planar 1D scene with exactly two regions, each of an ideal gas \
                  or JWL products",
             );
         }

@@ -52,10 +52,13 @@ impl ExactKind for ZndSpec {
 
     fn check(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
         let unshocked = scene.unshocked_region();
-        if scene.dim != 1 || driven_gas(scene, materials).is_none() || unshocked.p.is_none() {
+        if !scene.is_planar_line()
+            || driven_gas(scene, materials).is_none()
+            || unshocked.p.is_none()
+        {
             return fail(
                 "exact.kind",
-                "znd needs a 1D scene whose region at the upper end gives p and is of the \
+                "znd needs a planar 1D scene whose region at the upper end gives p and is of the \
                  heat-releasing gas that a one-step Arrhenius kinetics drives",
             );
         }

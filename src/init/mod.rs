@@ -1,15 +1,17 @@
 //! Initial conditions: particles laid out region by region (equal-mass by
 //! default), on a square or hexagonal lattice or as a relaxed glass
-//! (`glass`), and the blast deposit.
+//! (`glass`), and the blast deposit. On a radius the spacing is shared out
+//! as on a planar line, and each particle carries its shell's mass.
 
 mod curve;
 pub mod glass;
 
 use crate::domain::Domain;
+use crate::geometry::Geometry;
 use crate::kernel::{Kernel, KernelKind, SUPPORT};
 use crate::materials::Materials;
 use crate::particles::Particles;
-use crate::scene::{Ambient, Arrangement, Blast, Scene};
+use crate::scene::{Ambient, Arrangement, Blast, Region, Scene};
 use crate::space::Vector;
 pub use glass::{glass_in_box, GlassReport, Glasses};
 
@@ -68,8 +70,7 @@ pub fn initial_particles<const D: usize>(
     };
     let total_mass: f64 = boxes().map(|(_, r)| r.rho * r.box_volume()).sum();
     let target_mass = total_mass / scene.particles.count as f64;
-    // each particle's position, mass and region, before its state is set
-    let mut laid: Vec<(Vector<D>, f64, usize)> = Vec::new();
+    let mut laid: Vec<Laid<D>> = Vec::new();
     let mut glass = Vec::new();
     for (r, region) in boxes() {
         let volume = region.box_volume();
@@ -82,9 +83,14 @@ pub fn initial_particles<const D: usize>(
             spacing,
             region: r,
         };
+        if let Some(cells) = region.graded_cells() {
+            laid.extend(lay_graded(scene, region, &cells, r));
+            continue;
+        }
         let points = layout.points::<D>(&region.lower, &region.upper, &mut glass);
         let mass = region.rho * volume / points.len() as f64;
-        laid.extend(points.into_iter().map(|x| (x, mass, r)));
+        let width = cell_width(&region.lower, &region.upper, points.len());
+        laid.extend(lay(scene, points, (width, mass), region.rho, r));
     }
     for (r, region) in scene.regions.iter().enumerate() {
         let Some(shape) = &region.shape else {
@@ -93,7 +99,7 @@ pub fn initial_particles<const D: usize>(
         let inside = |x: &Vector<D>| shape.contains(&x.0);
         match region.own_spacing(shape.volume(D), D) {
             None => {
-                for (_, mass, owner) in laid.iter_mut().filter(|(x, ..)| inside(x)) {
+                for (_, mass, _, owner) in laid.iter_mut().filter(|(x, ..)| inside(x)) {
                     *mass *= region.rho / scene.regions[*owner].rho;
                     *owner = r;
                 }
@@ -108,14 +114,15 @@ pub fn initial_particles<const D: usize>(
                     region: r,
                 };
                 let mut points = layout.points::<D>(&lower, &upper, &mut glass);
+                let width = cell_width(&lower, &upper, points.len());
                 points.retain(inside);
                 let mass = region.rho * shape.volume(D) / points.len() as f64;
-                laid.extend(points.into_iter().map(|x| (x, mass, r)));
+                laid.extend(lay(scene, points, (width, mass), region.rho, r));
             }
         }
     }
     // the masses are scaled per region by its median density later
-    if let Some(region) = (0..scene.regions.len()).find(|&r| laid.iter().all(|p| p.2 != r)) {
+    if let Some(region) = (0..scene.regions.len()).find(|&r| laid.iter().all(|p| p.3 != r)) {
         return Err(InitError::EmptyRegion { region });
     }
     let ids: Vec<u32> = scene
@@ -132,14 +139,19 @@ pub fn initial_particles<const D: usize>(
     let (mut x, mut v, mut m, mut e, mut h) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut owner, mut material) = (Vec::new(), Vec::new());
-    for (position, mass, r) in laid {
+    for (position, mass, width, r) in laid {
         let region = &scene.regions[r];
         let state = region.state_at(&position.0, &scene.domain, materials);
         x.push(position);
         v.push(Vector::from_slice(&state.v));
         m.push(mass);
         e.push(state.e);
-        h.push(scene.kernel.eta * (mass / region.rho).powf(1.0 / D as f64));
+        h.push(
+            match scene.geometry.is_curvilinear() || region.grading.is_some() {
+                true => scene.kernel.eta * width,
+                false => scene.kernel.eta * (mass / region.rho).powf(1.0 / D as f64),
+            },
+        );
         owner.push(r);
         material.push(ids[r]);
     }
@@ -229,6 +241,69 @@ pub fn deposit_blast<const D: usize>(
         };
     }
     Ok(())
+}
+
+/// A particle laid out before its state is set: its position, mass, cell
+/// width (on a line) and region.
+type Laid<const D: usize> = (Vector<D>, f64, f64, usize);
+
+/// Region `r`'s `points` at density `rho`, each of the region's uniform
+/// `mass`, or on a radius its shell's, in cells of `width`.
+fn lay<const D: usize>(
+    scene: &Scene,
+    points: Vec<Vector<D>>,
+    (width, mass): (f64, f64),
+    rho: f64,
+    r: usize,
+) -> impl Iterator<Item = Laid<D>> + '_ {
+    points.into_iter().map(move |x| {
+        let mass = shell_mass(scene.geometry, &x, width, rho).unwrap_or(mass);
+        (x, mass, width, r)
+    })
+}
+
+/// A graded line's particles: each cell's at its centre, its mass the cell's.
+fn lay_graded<const D: usize>(
+    scene: &Scene,
+    region: &Region,
+    cells: &[f64],
+    r: usize,
+) -> Vec<Laid<D>> {
+    let mut edge = region.lower[0];
+    cells
+        .iter()
+        .map(|&width| {
+            let x = Vector::from_slice(&vec![edge + 0.5 * width; D]);
+            edge += width;
+            let mass =
+                shell_mass(scene.geometry, &x, width, region.rho).unwrap_or(region.rho * width);
+            (x, mass, width, r)
+        })
+        .collect()
+}
+
+/// The width of a line's cells when `count` points share [lower, upper]
+/// (in 2D and 3D: unused, NaN).
+fn cell_width(lower: &[f64], upper: &[f64], count: usize) -> f64 {
+    match lower.len() {
+        1 => (upper[0] - lower[0]) / count as f64,
+        _ => f64::NAN,
+    }
+}
+
+/// On a radius, the mass of the shell a point's cell of `width` spans at
+/// density `rho`; none where the line is planar (every point of a region
+/// has the same mass).
+fn shell_mass<const D: usize>(
+    geometry: Geometry,
+    x: &Vector<D>,
+    width: f64,
+    rho: f64,
+) -> Option<f64> {
+    geometry.is_curvilinear().then(|| {
+        let inner = (x[0] - 0.5 * width).max(0.0);
+        rho * geometry.volume_between(inner, x[0] + 0.5 * width)
+    })
 }
 
 /// Cell-centred square lattice with about `spacing` between points.

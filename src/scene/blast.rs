@@ -36,6 +36,12 @@ pub enum Ambient {
 impl Blast {
     pub(super) fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
         check_axes(&self.center, scene.dim, "blast.center")?;
+        if scene.geometry.is_curvilinear() && self.center[0] != 0.0 {
+            return Err((
+                "blast.center".into(),
+                format!("on a radius the centre is r = 0 (got {:?})", self.center),
+            ));
+        }
         if !scene.domain.contains(&self.center) {
             return Err((
                 "blast.center".into(),

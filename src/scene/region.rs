@@ -48,10 +48,27 @@ pub struct Region {
     /// The number of particles in the region (at most one of `count` and `spacing`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub count: Option<usize>,
-    /// The particle spacing in the region.
+    /// The particle spacing in the region (with `grading`: at its lower end).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spacing: Option<f64>,
+    /// On a 1D line, each cell is this factor wider than the one below it,
+    /// from `spacing` at the region's lower end: geometric growth outward
+    /// from a charge (`graded_cells`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grading: Option<f64>,
 }
+
+/// The widest growth from one cell to the next a graded region may ask:
+/// within a kernel's reach (2.4 cells each side at η = 1.2) the spacing
+/// then changes by at most 12 %, and a uniform gas laid out so reads its
+/// density to within a few 1e-4 (tests/suite/grading.rs).
+pub const MAX_GRADING: f64 = 1.05;
+
+/// The widest jump in spacing from a graded region to its neighbour.
+pub const MAX_SPACING_JUMP: f64 = 1.5;
+
+/// The most particles one graded region may hold.
+const MAX_GRADED_CELLS: f64 = 1e7;
 
 /// A particle's initial velocity and specific internal energy.
 pub struct ParticleState {
@@ -116,6 +133,42 @@ impl Region {
         }
     }
 
+    /// The cells of a graded region from its lower end: n widths growing by
+    /// the grading from `spacing`, n the fewest that reach the upper end,
+    /// all scaled down (by less than the last cell's share of the region)
+    /// so that they end on it exactly.
+    pub fn graded_cells(&self) -> Option<Vec<f64>> {
+        let (q, first) = (self.grading?, self.spacing?);
+        let length = self.upper[0] - self.lower[0];
+        let count = graded_count(length, first, q) as usize;
+        let widths: Vec<f64> = (0..count).map(|k| first * q.powi(k as i32)).collect();
+        let scale = length / widths.iter().sum::<f64>();
+        Some(widths.into_iter().map(|w| w * scale).collect())
+    }
+
+    /// The number of particles the region sets for itself in its `volume`:
+    /// its `count`, its `volume / spacing^D`, or its graded cells.
+    pub fn own_count(&self, volume: f64, dim: usize) -> Option<f64> {
+        match (self.grading, self.spacing) {
+            (Some(q), Some(first)) => Some(graded_count(volume, first, q)),
+            _ => self
+                .own_spacing(volume, dim)
+                .map(|spacing| volume / spacing.powi(dim as i32)),
+        }
+    }
+
+    /// The width of the region's first and last cells on a 1D line.
+    pub fn end_cells(&self) -> Option<(f64, f64)> {
+        let length = self.upper.first()? - self.lower.first()?;
+        match self.graded_cells() {
+            Some(cells) => Some((cells[0], cells[cells.len() - 1])),
+            None => self
+                .own_spacing(length, 1)
+                .map(|spacing| length / (length / spacing).round().max(1.0))
+                .map(|width| (width, width)),
+        }
+    }
+
     /// The region's own particle spacing (from `spacing`, or `count` in its
     /// `volume`), if it sets one.
     pub fn own_spacing(&self, volume: f64, dim: usize) -> Option<f64> {
@@ -173,6 +226,7 @@ impl Region {
             }
             _ => {}
         }
+        self.validate_grading(dim)?;
         let Some(material) = self.material_id(materials) else {
             return fail(
                 "material",
@@ -252,6 +306,39 @@ impl Region {
         Ok(())
     }
 
+    /// A grading asks a 1D box with its spacing at the lower end, a growth
+    /// in [1, MAX_GRADING] and at most MAX_GRADED_CELLS cells.
+    fn validate_grading(&self, dim: usize) -> Result<(), (String, String)> {
+        let Some(q) = self.grading else {
+            return Ok(());
+        };
+        let fail = |reason: String| Err(("grading".to_string(), reason));
+        if dim != 1 || self.shape.is_some() {
+            return fail(format!(
+                "grades the spacing along a 1D line's box region (dim = {dim})"
+            ));
+        }
+        if !(1.0..=MAX_GRADING).contains(&q) {
+            return fail(format!(
+                "each cell may grow by a factor in [1, {MAX_GRADING}] over the one below it, \
+                 or the kernel sees a spacing jump it does not tolerate (got {q})"
+            ));
+        }
+        let (Some(first), None) = (self.spacing, self.count) else {
+            return fail(
+                "needs `spacing` (the width at the region's lower end) and no `count`".into(),
+            );
+        };
+        let cells = graded_count(self.upper[0] - self.lower[0], first, q);
+        if cells > MAX_GRADED_CELLS {
+            return fail(format!(
+                "spacing {first} graded by {q} gives {cells:.3e} particles, over the \
+                 {MAX_GRADED_CELLS:e} a region may hold"
+            ));
+        }
+        Ok(())
+    }
+
     fn validate_box(&self, d: &DomainSpec, dim: usize) -> Result<(), (String, String)> {
         check_axes(&self.lower, dim, "lower")?;
         check_axes(&self.upper, dim, "upper")?;
@@ -268,4 +355,14 @@ impl Region {
         }
         Ok(())
     }
+}
+
+/// The fewest cells growing by `q` from `first` that span `length` (a
+/// count within 1e-9 of a whole number is that number, not the next).
+fn graded_count(length: f64, first: f64, q: f64) -> f64 {
+    let exact = match q == 1.0 {
+        true => length / first,
+        false => (1.0 + length * (q - 1.0) / first).ln() / q.ln(),
+    };
+    (exact - 1e-9).ceil().max(1.0)
 }

@@ -1,6 +1,6 @@
 //! Boundaries as the pair passes see them: periodic axes wrap (the support
 //! must stay below half the box), walls are mirror particles appended after
-//! the N real ones for one evaluation.
+//! the N real ones for one evaluation, and so is a radius's centre.
 
 use super::{Breakdown, Solver};
 use crate::domain::Boundary;
@@ -13,7 +13,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// mirrors' sources. An open domain needs neither, nor the largest h.
     pub(super) fn prepare_boundaries(&mut self) -> Result<Vec<u32>, Breakdown> {
         let domain = self.config.domain;
-        if domain.boundary.iter().all(|&b| b == Boundary::Open) {
+        if domain.boundary.iter().all(|&b| b == Boundary::Open) && self.line.is_none() {
             return Ok(Vec::new());
         }
         let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
@@ -21,25 +21,30 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         Ok(self.append_mirrors(self.reach(h_max)))
     }
 
-    /// Mirror copies of the particles within `reach` of a wall, reflected
-    /// across it (and across both walls near a corner). Returns their sources.
+    /// Mirror copies of the particles within `reach` of a wall (or of a
+    /// radius's centre), reflected across it (and across both walls near a
+    /// corner). Returns their sources.
     fn append_mirrors(&mut self, reach: f64) -> Vec<u32> {
         let domain = self.config.domain;
         let n = self.particles.len();
         let mut sources = Vec::new();
-        if !domain.boundary.contains(&Boundary::Wall) {
+        if !domain.boundary.contains(&Boundary::Wall) && self.line.is_none() {
             return sources;
         }
+        let centre = self.line.is_some();
+        // the planes axis k mirrors across: a wall's two ends, a radius's centre
+        let planes = |k: usize| {
+            let wall = domain.boundary[k] == Boundary::Wall;
+            let lower = wall || (centre && k == 0);
+            [(lower, domain.lower[k]), (wall, domain.upper[k])]
+        };
         for i in 0..n {
             // Per axis: the coordinates this particle's images take (itself first).
             let mut images: Vec<(Vector<D>, Vector<D>)> =
                 vec![(self.particles.x[i], self.particles.v[i])];
             for k in 0..D {
-                if domain.boundary[k] != Boundary::Wall {
-                    continue;
-                }
                 let x = self.particles.x[i][k];
-                for wall in [domain.lower[k], domain.upper[k]] {
+                for (_, wall) in planes(k).into_iter().filter(|(mirrors, _)| *mirrors) {
                     if (x - wall).abs() < reach {
                         for m in 0..images.len() {
                             let (mut xm, mut vm) = images[m];

@@ -30,6 +30,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             pressure: 0.0,
         };
         self.force_terms.resize(len, placeholder);
+        self.kernel_rho.resize(len, 0.0);
         self.outgrown.resize(len, 0.0);
         let mut rebuilds = 0;
         loop {
@@ -51,6 +52,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let kernel = self.config.kernel;
         let list = self.neighbors.as_ref().expect("built before the densities");
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
+        let line = self.line.as_ref();
         let active = self.bins.as_ref().map(|bins| &bins.active[..]);
         // the time since each particle's latest evaluation
         let elapsed = |i: usize| match (t, &self.bins) {
@@ -78,12 +80,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             &mut pressure[..n],
             &mut c[..n],
             &mut self.force_terms[..n],
+            &mut self.kernel_rho[..n],
             &mut self.outgrown[..n],
         )
             .into_par_iter()
             .enumerate()
             .with_min_len(CHUNK)
-            .map(|(i, (h, rho, omega, p, c, terms, outgrown))| {
+            .map(|(i, (h, rho, omega, p, c, terms, kernel_rho, outgrown))| {
                 if !evaluates(active, i) {
                     *outgrown = 0.0;
                     return DensityStatus::default();
@@ -96,9 +99,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     let masses = list.row(i, x, &config.domain).map(|(j, _, r)| (m[j], r));
                     density_sums(&kernel, m[i], masses, h)
                 };
-                // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at set-up)
-                let carried = if *rho > 0.0 {
-                    *h * (-elapsed(i) * density_rate[i] / (D as f64 * *rho)).exp()
+                // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at
+                // set-up), with the kernel's ρ
+                let summed = if line.is_some() { *kernel_rho } else { *rho };
+                let carried = if summed > 0.0 {
+                    *h * (-elapsed(i) * density_rate[i] / (D as f64 * summed)).exp()
                 } else {
                     *h
                 };
@@ -119,10 +124,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 match solution {
                     _ if tried > 0.0 => DensityStatus::OUTGROWN,
                     Smoothing::Solved(state, iterations) => {
-                        (*h, *rho, *omega) = (state.h, state.rho, state.omega);
+                        // on a radius, ρ = λ / ĝ (`curvilinear`)
+                        let measure = line.map_or(1.0, |line| line.at(x[i][0], state.h).value);
+                        (*h, *kernel_rho, *omega) = (state.h, state.rho, state.omega);
+                        *rho = state.rho / measure;
                         let eos;
                         (eos, *terms) =
-                            ForceTerms::of(config, effects, i, material[i], state, e[i]);
+                            ForceTerms::of(config, effects, (i, material[i]), state, (*rho, e[i]));
                         (*p, *c) = (eos.p, eos.c);
                         DensityStatus {
                             iterations,

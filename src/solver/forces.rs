@@ -22,6 +22,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let mut dedt = std::mem::take(&mut self.particles.dedt);
         let mut signal = std::mem::take(&mut self.particles.signal);
         let particles = &self.particles;
+        // the densities the kernel sums gave, which the pair terms weigh with
+        let (line, kernel_rho) = match &self.line {
+            Some(line) => (Some(line), &self.kernel_rho[..]),
+            None => (None, &particles.rho[..]),
+        };
         (
             &mut a[..n],
             &mut dedt[..n],
@@ -43,7 +48,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         kernel: kernel_i,
                         pressure: pressure_i,
                     } = terms[i];
-                    let (v_i, c_i, rho_i) = (p.v[i], p.c[i], p.rho[i]);
+                    let (v_i, c_i, rho_i) = (p.v[i], p.c[i], kernel_rho[i]);
                     let mut a = Vector::zero();
                     let mut dedt = 0.0;
                     let mut compression = 0.0;
@@ -69,6 +74,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                             j,
                             c_i,
                             rho_i,
+                            kernel_rho,
                             r,
                             unit,
                             kernel_i: &kernel_i,
@@ -87,6 +93,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         }
                         dedt += p.m[j] * force.heat * w;
                         compression += p.m[j] * f_i * w;
+                    }
+                    if let Some(line) = line {
+                        // the hoop terms, booked with the centre's push
+                        // as what the geometry gives the radial momentum
+                        let measure = line.at(p.x[i][0], p.h[i]);
+                        let hoop = measure.slope / measure.value * p.p[i] / p.rho[i];
+                        a[0] += hoop;
+                        wall[0] += hoop;
+                        dedt -= hoop * v_i[0];
                     }
                     (*a_i, *dedt_i, *signal_i) =
                         (a, dedt + effects.pair_heating(i, p, sum), signal);

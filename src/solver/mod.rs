@@ -10,6 +10,7 @@
 
 mod audit;
 mod boundaries;
+pub mod curvilinear;
 mod density_pass;
 mod energy_control;
 mod forces;
@@ -23,6 +24,7 @@ pub use ledger::Ledger;
 use crate::density::DensityState;
 use crate::domain::Domain;
 use crate::effects::{Effect, Evaluation, Fault, Registered, Source};
+use crate::geometry::Geometry;
 use crate::kernel::{Kernel, KernelAt};
 use crate::materials::{EosOutput, MaterialState, Materials};
 use crate::neighbor_list::NeighborList;
@@ -157,6 +159,8 @@ pub struct SolverConfig<const D: usize> {
     pub materials: Materials,
     /// The time-step criteria and limits.
     pub time_step: TimeStepControl,
+    /// What a 1D line stands for (planar in 2D and 3D).
+    pub geometry: Geometry,
 }
 
 /// Wall-clock seconds spent in each phase of the step.
@@ -218,6 +222,11 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     neighbor_list_builds: u64,
     /// Per particle (mirrors included), from the density pass for the pair passes.
     force_terms: Vec<ForceTerms<D>>,
+    /// A radius's smoothed measure (none for a planar scene).
+    line: Option<curvilinear::LineMeasure>,
+    /// Per particle (mirrors included), the density Σ m W the kernel sums
+    /// gave: ρ itself where planar, the line density ĝ ρ on a radius.
+    kernel_rho: Vec<f64>,
     /// Per particle, the h a density solve tried beyond its row (0 if none).
     outgrown: Vec<f64>,
     /// Per particle, dρ/dt at the latest rate evaluation (force pass), and
@@ -254,6 +263,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let energy_control = config.time_step.energy_tolerance.map(|tolerance| {
             energy_control::EnergyControl::new(tolerance, particles.total_energy(particles.len()))
         });
+        let line = config.geometry.is_curvilinear().then(|| {
+            let kernel = Kernel::new(config.kernel.kind());
+            curvilinear::LineMeasure::new(config.geometry, &kernel, config.eta)
+        });
         let mut solver = Self {
             config,
             effects,
@@ -271,6 +284,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             neighbors: None,
             neighbor_list_builds: 0,
             force_terms: Vec::new(),
+            line,
+            kernel_rho: Vec::new(),
             outgrown: Vec::new(),
             density_rate: Vec::new(),
             rates_time: None,
@@ -446,6 +461,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 after: p.v[i] + p.a[i] * (0.5 * dt),
             })
         });
+        // a radius's centre reflects, as a wall does
+        let centre = self.line.is_some();
         let p = &mut self.particles;
         self.v_half.resize(p.len(), Vector::zero());
         self.e_half.resize(p.len(), 0.0);
@@ -465,6 +482,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 *e_half = *e + *dedt * (0.5 * dt);
                 *x += *v_half * dt;
                 domain.confine(x, v_half);
+                if centre && x[0] < 0.0 {
+                    (x[0], v_half[0]) = (-x[0], -v_half[0]);
+                }
                 // predicted state at the end of the step, for the rates
                 *v = *v_half + *a * (0.5 * dt);
                 *e = *e_half + *dedt * (0.5 * dt);
@@ -581,6 +601,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.particles.refresh_copies(n, mirror_sources);
         for (k, &source) in mirror_sources.iter().enumerate() {
             self.force_terms[n + k] = self.force_terms[source as usize];
+            self.kernel_rho[n + k] = self.kernel_rho[source as usize];
         }
         self.timings.density += started.elapsed().as_secs_f64();
 
@@ -649,22 +670,22 @@ struct ForceTerms<const D: usize> {
 }
 
 impl<const D: usize> ForceTerms<D> {
-    /// Particle i's pressure and sound speed from its EOS at its density
-    /// state and energy `e`, and its terms for the force pass.
+    /// Particle i's pressure and sound speed from its EOS at density `rho`
+    /// and energy `e`, and its terms for the force pass from its density
+    /// state (the kernel's: p/(Ω λ ρ) = P/(Ω λ²) on a radius).
     fn of<E: Effect>(
         config: &SolverConfig<D>,
         effects: &E,
-        i: usize,
-        material: u32,
+        (i, material): (usize, u32),
         state: DensityState,
-        e: f64,
+        (rho, e): (f64, f64),
     ) -> (EosOutput, Self) {
-        let mut local = MaterialState::new(state.rho, e);
+        let mut local = MaterialState::new(rho, e);
         effects.material_state(i, material, &mut local);
         let eos = config.materials.evaluate(material as usize, &local);
         let terms = Self {
             kernel: config.kernel.at(state.h),
-            pressure: eos.p / (state.omega * state.rho * state.rho),
+            pressure: eos.p / (state.omega * state.rho * rho),
         };
         (eos, terms)
     }
@@ -715,6 +736,7 @@ mod tests {
                 energy_tolerance: None,
                 mode: StepMode::Global,
             },
+            geometry: Geometry::Planar,
         };
         let particles = Particles::new(
             (0..n).map(|i| Vector([(i as f64 + 0.5) * dx])).collect(),

@@ -442,7 +442,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     omega: omega[i],
                 };
                 let (eos, force_terms) =
-                    ForceTerms::of(config, effects, i, material[i], state, e[i]);
+                    ForceTerms::of(config, effects, (i, material[i]), state, (*rho, e[i]));
                 (*pressure, *c, *terms) = (eos.p, eos.c, force_terms);
             });
     }

@@ -52,6 +52,16 @@ fn sedov3d() {
 }
 
 #[test]
+fn sedov_spherical() {
+    gate("sedov_spherical");
+}
+
+#[test]
+fn sedov_cylindrical() {
+    gate("sedov_cylindrical");
+}
+
+#[test]
 fn sedov_eta() {
     gate("sedov_eta");
 }
@@ -104,6 +114,16 @@ fn hard_noh1d() {
 #[test]
 fn hard_noh2d() {
     gate("hard/noh2d");
+}
+
+#[test]
+fn hard_noh_spherical() {
+    gate("hard/noh_spherical");
+}
+
+#[test]
+fn hard_noh_cylindrical() {
+    gate("hard/noh_cylindrical");
 }
 
 #[test]

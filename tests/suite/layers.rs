@@ -13,6 +13,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
         "core",
         &[
             "space",
+            "geometry",
             "kernel",
             "domain",
             "materials",

@@ -179,7 +179,7 @@ fn scenes_the_znd_solution_does_not_describe_are_refused() {
     assert!(message.contains("at least two"), "{message}");
     let message = error_for("p = 1.0\nv = [-2.6]", "e = 5.0\nv = [-2.6]");
     assert!(
-        message.contains("bad.toml: key `exact.kind`: znd needs a 1D scene"),
+        message.contains("bad.toml: key `exact.kind`: znd needs a planar 1D scene"),
         "{message}"
     );
 }

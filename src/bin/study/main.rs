@@ -10,6 +10,7 @@ mod progress;
 
 use anyhow::{bail, Context, Result};
 use blastsph::exact::cj::TaylorWave;
+use blastsph::exact::kingery_bulmash::FreeAirBlast;
 use blastsph::exact::print;
 use blastsph::exact::riemann::Primitive;
 use blastsph::exact::riemann_eos::{EosRiemannProblem, Fluid};
@@ -239,6 +240,23 @@ enum ExactCommand {
         #[arg(long, default_value_t = 201)]
         points: usize,
         /// Print JSON {alpha, r_shock, rho2, v2, p2} instead of the profile.
+        #[arg(long)]
+        summary: bool,
+    },
+    /// The Kingery–Bulmash fits (ARBRL-TR-02555, 1984) of a spherical
+    /// free-air burst of TNT: the peak incident overpressure, the
+    /// positive-phase impulse, the arrival time and the positive-phase
+    /// duration at a distance, in SI units; a scaled distance outside the
+    /// fits' range is refused.
+    #[command(allow_negative_numbers = true)]
+    KingeryBulmash {
+        /// The charge's TNT mass, kg.
+        #[arg(long)]
+        mass: f64,
+        /// The distance from the charge's centre, m.
+        #[arg(long)]
+        distance: f64,
+        /// Print JSON {scaled_distance, overpressure, impulse, arrival, duration}.
         #[arg(long)]
         summary: bool,
     },
@@ -621,6 +639,13 @@ fn print_exact(command: ExactCommand) -> Result<()> {
         } => {
             let solution = SedovSolution::new(gamma, geometry, energy, rho0)?;
             print::sedov(out, &solution, time, points, summary)?;
+        }
+        ExactCommand::KingeryBulmash {
+            mass,
+            distance,
+            summary,
+        } => {
+            print::kingery_bulmash(out, &FreeAirBlast::new(mass, distance)?, summary)?;
         }
         ExactCommand::Cj { explosive } => {
             print::cj(out, &TaylorWave::new(&explosive.jwl(), explosive.e0)?)?;

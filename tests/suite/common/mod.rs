@@ -4,6 +4,7 @@ use blastsph::domain::{Boundary, Domain};
 use blastsph::effects::smoothing::AdaptiveSmoothingSpec;
 use blastsph::effects::{Context, EffectsSpec, Registered};
 use blastsph::exact::riemann::Primitive;
+use blastsph::geometry::Geometry;
 use blastsph::kernel::{Kernel, KernelKind};
 use blastsph::materials::{Eos, IdealGas, MaterialSpec, Materials};
 use blastsph::particles::Particles;
@@ -49,6 +50,7 @@ pub fn open_line(length: f64, materials: Materials) -> SolverConfig<1> {
             energy_tolerance: None,
             mode: StepMode::Global,
         },
+        geometry: Geometry::Planar,
     }
 }
 
@@ -90,4 +92,57 @@ pub fn ideal_gas(gamma: f64) -> Materials {
 pub fn sod_states() -> (Primitive, Primitive) {
     let state = |rho, p| Primitive { rho, v: 0.0, p };
     (state(1.0, 1.0), state(0.125, 0.1))
+}
+
+/// A uniform gas (γ = 1.4, ρ = 1, p = 1, at rest) on a 1D line [0, 1] in
+/// `geometry` with `count` particles and an outer end `boundary`, run to
+/// `end_time`; `region` adds keys to its one region.
+pub fn uniform_line(
+    geometry: &str,
+    boundary: &str,
+    (count, end_time): (usize, f64),
+    region: &str,
+) -> Scene {
+    let text = format!(
+        r#"
+name = "uniform_{geometry}"
+dim = 1
+geometry = "{geometry}"
+end_time = {end_time}
+
+[domain]
+lower = [0.0]
+upper = [1.0]
+boundary = ["{boundary}"]
+
+[particles]
+count = {count}
+
+[kernel]
+kind = "cubic"
+eta = 1.2
+
+[[materials]]
+name = "gas"
+eos = {{ kind = "ideal_gas", gamma = 1.4 }}
+
+[effects.viscosity]
+alpha = 1.0
+beta = 2.0
+
+[effects.adaptive_h]
+tolerance = 1e-8
+
+[time_step]
+courant = 0.3
+
+[[regions]]
+lower = [0.0]
+upper = [1.0]
+rho = 1.0
+p = 1.0
+{region}
+"#
+    );
+    Scene::parse(&text, Path::new("uniform.toml")).expect("a valid scene")
 }
