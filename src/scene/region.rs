@@ -61,7 +61,7 @@ pub struct Region {
 /// The widest growth from one cell to the next a graded region may ask:
 /// within a kernel's reach (2.4 cells each side at η = 1.2) the spacing
 /// then changes by at most 12 %, and a uniform gas laid out so reads its
-/// density to within a few 1e-4 (tests/suite/grading.rs).
+/// density to within 1e-4 (tests/suite/grading.rs).
 pub const MAX_GRADING: f64 = 1.05;
 
 /// The widest jump in spacing from a graded region to its neighbour.

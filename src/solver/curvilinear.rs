@@ -28,7 +28,7 @@ use std::f64::consts::PI;
 /// Points of the cylinder's tables over the support [0, SUPPORT h].
 const TABLE_POINTS: usize = 2048;
 
-/// ĝ(r, h) and ∂ĝ/∂r of one geometry and kernel.
+/// ĝ(r, h) and ∂ĝ/∂r of one geometry and kernel, from the 1D kernel.
 #[derive(Clone, Debug)]
 pub struct LineMeasure {
     geometry: Geometry,
@@ -67,18 +67,16 @@ impl LineMeasure {
         }
     }
 
-    /// ĝ(r, h), ∂ĝ/∂r and ∂ĝ/∂h at radius r ≥ 0 with smoothing length h.
+    /// ĝ(r, h) and ∂ĝ/∂r at radius r ≥ 0 with smoothing length h.
     pub fn at(&self, r: f64, h: f64) -> Smoothed {
         match self.geometry {
             Geometry::Planar => Smoothed {
                 value: 1.0,
                 slope: 0.0,
-                h_slope: 0.0,
             },
             Geometry::Spherical => Smoothed {
                 value: 4.0 * PI * (r * r + self.second_moment * h * h),
                 slope: 8.0 * PI * r,
-                h_slope: 8.0 * PI * self.second_moment * h,
             },
             Geometry::Cylindrical => {
                 let q = r / h;
@@ -86,7 +84,6 @@ impl LineMeasure {
                     return Smoothed {
                         value: 2.0 * PI * r,
                         slope: 2.0 * PI,
-                        h_slope: 0.0,
                     };
                 }
                 // cubic Hermite between the table's points, and its slope
@@ -102,11 +99,9 @@ impl LineMeasure {
                 let slope = (6.0 * t2 - 6.0 * t) * (a - b) / step
                     + (3.0 * t2 - 4.0 * t + 1.0) * da
                     + (3.0 * t2 - 2.0 * t) * db;
-                // ĝ = 2π h H(r/h): ∂ĝ/∂h = 2π (H − q H')
                 Smoothed {
                     value: 2.0 * PI * h * value,
                     slope: 2.0 * PI * slope,
-                    h_slope: 2.0 * PI * (value - q * slope),
                 }
             }
         }
@@ -120,8 +115,6 @@ pub struct Smoothed {
     pub value: f64,
     /// ∂ĝ/∂r.
     pub slope: f64,
-    /// ∂ĝ/∂h.
-    pub h_slope: f64,
 }
 
 /// ∫ f over [a, b] by composite Simpson on 2048 intervals: the kernels are

@@ -25,7 +25,7 @@ pub struct Ledger<const D: usize> {
     pub min_rho: f64,
     /// The lowest specific internal energy any particle reached so far.
     pub min_e: f64,
-    /// ∫ F_wall dt.
+    /// ∫ F_wall dt (on a radius, with what the hoop terms gave).
     pub wall_impulse: Vector<D>,
     /// ∫ τ_wall dt about the domain's centre (zero in 1D).
     pub wall_angular_impulse: [f64; 3],

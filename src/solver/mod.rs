@@ -609,7 +609,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.compute_forces(n, mirror_sources);
         self.add_sources(t, n);
         self.rates_time = Some(t);
-        self.wall_push_now = if mirror_sources.is_empty() {
+        // a radius's hoop terms are booked with the walls' push, mirrors or not
+        self.wall_push_now = if mirror_sources.is_empty() && self.line.is_none() {
             Default::default()
         } else {
             self.wall_push(n)
