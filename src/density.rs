@@ -1,7 +1,36 @@
 //! Summation density, ρ_i = Σ_j m_j W(r_ij, h_i), and the grad-h factor Ω
 //! that keeps the momentum and energy equations conservative when h varies.
+//! The sums may instead weigh each particle by one, counting particles: the
+//! number density n_i = Σ_j W(r_ij, h_i), with ρ_i = m_i n_i.
 
 use crate::kernel::Kernel;
+use serde::{Deserialize, Serialize};
+
+/// What the density sums weigh each particle by (a scene's `density`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityEstimate {
+    /// Its mass: ρ = Σ m W, standard SPH.
+    #[default]
+    Mass,
+    /// One: ρ_i = m_i Σ_j W, so that each side of a contact reads its own
+    /// density whatever the particles' mass ratio, and the pressure terms
+    /// weigh by volumes, m_i a_i = −Σ_j [p_i/(Ω_i n_i²) ∇W_i + p_j/(Ω_j n_j²) ∇W_j]
+    /// (Hu & Adams 2006, J. Comput. Phys. 213, 844; Hopkins 2013, MNRAS
+    /// 428, 2840, with particle weights x = 1).
+    Number,
+}
+
+impl DensityEstimate {
+    /// The weight x of a particle of mass m in the sums.
+    #[inline]
+    pub fn weight(self, m: f64) -> f64 {
+        match self {
+            DensityEstimate::Mass => m,
+            DensityEstimate::Number => 1.0,
+        }
+    }
+}
 
 /// One particle's density state at smoothing length h.
 #[derive(Clone, Copy, Debug)]

@@ -1,6 +1,7 @@
 //! The scene file (TOML): what to simulate, validated on load so that a bad
 //! scene is a clear error naming the file, the key and the reason.
 
+use crate::density::DensityEstimate;
 use crate::domain::Boundary;
 use crate::effects::{Context, EffectsSpec, FileError};
 use crate::geometry::Geometry;
@@ -49,6 +50,10 @@ pub struct Scene {
     /// cylinder or a sphere (`geometry::Geometry`).
     #[serde(default, skip_serializing_if = "is_default")]
     pub geometry: Geometry,
+    /// What the density sums weigh each particle by: `"mass"` (the
+    /// default) or `"number"` (`density::DensityEstimate`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub density: DensityEstimate,
     pub end_time: f64,
     /// Times at which snapshots are taken; the end time is always one.
     #[serde(default)]
@@ -352,6 +357,7 @@ impl Scene {
         }
         self.effects.validate(&Context {
             dim: self.dim,
+            geometry: self.geometry,
             materials: &materials,
         })?;
         self.validate_regions(&materials)?;
@@ -541,6 +547,25 @@ impl Scene {
 }
 
 impl Scene {
+    /// Whether `center` (the scene's key `key`) is a centre of the scene:
+    /// one finite entry per axis, inside the domain, and r = 0 on a radius.
+    pub fn check_center(&self, center: &[f64], key: &str) -> Result<(), (String, String)> {
+        check_axes(center, self.dim, key)?;
+        if self.geometry.is_curvilinear() && center[0] != 0.0 {
+            return Err((
+                key.into(),
+                format!("on a radius the centre is r = 0 (got {center:?})"),
+            ));
+        }
+        if !self.domain.contains(center) {
+            return Err((
+                key.into(),
+                format!("must lie inside the domain (got {center:?})"),
+            ));
+        }
+        Ok(())
+    }
+
     /// On a 1D line, a graded region's end cells within MAX_SPACING_JUMP of
     /// its neighbours' (`boxes`: every one sets its own spacing).
     fn validate_spacing_jumps(&self, boxes: &[(usize, &Region)]) -> Result<(), (String, String)> {

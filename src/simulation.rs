@@ -520,6 +520,7 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
         materials: scene.materials(),
         time_step: scene.time_step,
         geometry: scene.geometry,
+        density: scene.density,
     };
     let init::Initial {
         mut particles,
@@ -548,6 +549,7 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
     let effects = || {
         scene.effects.build(&Context {
             dim: D,
+            geometry: config.geometry,
             materials: &config.materials,
         })
     };

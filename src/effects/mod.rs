@@ -27,6 +27,7 @@ pub mod viscosity_switch;
 pub use evaluation::Evaluation;
 
 use crate::density::DensityState;
+use crate::geometry::Geometry;
 use crate::kernel::KernelAt;
 use crate::materials::{MaterialState, Materials};
 use crate::particles::Particles;
@@ -49,6 +50,8 @@ registry! {
 pub struct Context<'a> {
     /// The scene's dimension D.
     pub dim: usize,
+    /// What a 1D line stands for (planar in 2D and 3D).
+    pub geometry: Geometry,
     /// The scene's materials.
     pub materials: &'a Materials,
 }

@@ -40,11 +40,11 @@ impl EffectSpec for ViscositySpec {
             .map_or(Ok(()), |switch| switch.validate(self.alpha))
     }
 
-    fn build(&self, _context: &Context) -> Viscosity {
+    fn build(&self, context: &Context) -> Viscosity {
         Viscosity {
             alpha: self.alpha,
             beta: self.beta,
-            switch: self.switch.map(|switch| switch.build(self.alpha)),
+            switch: self.switch.map(|switch| switch.build(self.alpha, context)),
             approaching_pairs: 0,
         }
     }

@@ -21,9 +21,13 @@
 //!   plain SPH estimate, Σ_j (m_j/ρ_i)(v_j − v_i) ⊗ ∇W_ij(h_i), not their
 //!   higher-order one, and d(∇·v)/dt is the difference of the last two
 //!   force passes.
+//!
+//! On a radius (`geometry`) ∇v is the line's ∂v/∂r, and the axes around
+//! the radius add their strain v/r: ∇·v = ∂v/∂r + (j − 1) v/r, and the
+//! shear counts them among its D axes.
 
 use super::switch::{relax, Bounds, Coefficients};
-use super::{Evaluation, Pair};
+use super::{Context, Evaluation, Pair};
 use crate::kernel::SUPPORT;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
@@ -74,7 +78,7 @@ impl ViscositySwitchSpec {
     }
 
     /// The switch between `alpha_min` and the viscosity's `alpha`.
-    pub fn build(&self, alpha: f64) -> ViscositySwitch {
+    pub fn build(&self, alpha: f64, context: &Context) -> ViscositySwitch {
         let (min, decay) = self.parameters();
         ViscositySwitch {
             rule: match self {
@@ -85,6 +89,11 @@ impl ViscositySwitchSpec {
             decay,
             coefficients: Coefficients::default(),
             dim: 0,
+            // a radius's v/r strain, once per axis around it
+            hoop_axes: match context.dim {
+                1 => context.geometry.exponent() - 1,
+                _ => 0,
+            },
             flow: Vec::new(),
             flow_before: Vec::new(),
             interval_before: Vec::new(),
@@ -107,6 +116,9 @@ pub struct ViscositySwitch {
     coefficients: Coefficients,
     /// The dimension, for the traceless part of the shear.
     dim: usize,
+    /// On a radius, the axes around it (1 on a cylinder's, 2 on a
+    /// sphere's), each strained at v/r: ∇·v = ∂v/∂r + (j − 1) v/r.
+    hoop_axes: usize,
     /// What the latest force pass measured of each particle's flow.
     flow: Vec<Flow>,
     /// The one before, for d(∇·v)/dt.
@@ -133,6 +145,8 @@ pub struct Flow {
 pub struct FlowSum {
     /// ∂v^a/∂x^b.
     gradient: [[f64; 3]; 3],
+    /// On a radius, the particle's own v/r (set with each pair).
+    hoop: f64,
     sign_weight: f64,
     signal: f64,
 }
@@ -241,6 +255,9 @@ impl ViscositySwitch {
                 sum.gradient[a][b] += weight * dv[a] * pair.f_i * pair.unit[b];
             }
         }
+        if self.hoop_axes > 0 {
+            sum.hoop = p.v[i][0] / p.x[i][0];
+        }
         let approach = 0.5 * (pair.c_i + p.c[j]) - pair.w.min(0.0);
         sum.signal = sum.signal.max(approach);
         if self.rule == Rule::CullenDehnen {
@@ -257,17 +274,25 @@ impl ViscositySwitch {
     /// Keeps the flow that particle i's pairs measured.
     pub fn record_pairs(&mut self, i: usize, sum: FlowSum) {
         let g = sum.gradient;
-        let dim = self.dim;
-        let divergence: f64 = (0..dim).map(|a| g[a][a]).sum();
-        // tr(S Sᵀ) of S = ½ (∇v + ∇vᵀ) − (∇·v / D) I
-        let shear: f64 = (0..dim)
+        let (dim, hoop_axes) = (self.dim, self.hoop_axes);
+        let mut divergence: f64 = (0..dim).map(|a| g[a][a]).sum();
+        if hoop_axes > 0 {
+            divergence += hoop_axes as f64 * sum.hoop;
+        }
+        // tr(S Sᵀ) of S = ½ (∇v + ∇vᵀ) − (∇·v / D) I, D counting the
+        // axes around a radius
+        let isotropic_share = divergence / (dim + hoop_axes) as f64;
+        let mut shear: f64 = (0..dim)
             .flat_map(|a| (0..dim).map(move |b| (a, b)))
             .map(|(a, b)| {
-                let isotropic = if a == b { divergence / dim as f64 } else { 0.0 };
+                let isotropic = if a == b { isotropic_share } else { 0.0 };
                 let s = 0.5 * (g[a][b] + g[b][a]) - isotropic;
                 s * s
             })
             .sum();
+        if hoop_axes > 0 {
+            shear += hoop_axes as f64 * (sum.hoop - isotropic_share).powi(2);
+        }
         self.flow[i] = Flow {
             divergence,
             shear,

@@ -3,7 +3,7 @@
 
 use super::ExactError;
 use crate::materials::{Eos, Materials};
-use crate::scene::{check_axes, Region, Scene};
+use crate::scene::{Region, Scene};
 
 /// The fewest particle spacings an analysis window may span: fewer give an
 /// L1 error of a handful of particles, or of none.
@@ -57,22 +57,10 @@ pub fn fit_from(scene: &Scene, fit_from: f64) -> Result<(), (String, String)> {
     Ok(())
 }
 
-/// The centre of a radial solution: one finite entry per axis, inside the domain.
+/// The centre of a radial solution: one finite entry per axis, inside the
+/// domain, r = 0 on a radius.
 pub fn center(scene: &Scene, center: &[f64]) -> Result<(), (String, String)> {
-    check_axes(center, scene.dim, "exact.center")?;
-    if scene.geometry.is_curvilinear() && center[0] != 0.0 {
-        return fail(
-            "exact.center",
-            format!("on a radius the centre is r = 0 (got {center:?})"),
-        );
-    }
-    if !scene.domain.contains(center) {
-        return fail(
-            "exact.center",
-            format!("must lie inside the domain (got {center:?})"),
-        );
-    }
-    Ok(())
+    scene.check_center(center, "exact.center")
 }
 
 /// γ of the region's material, if it is an ideal gas.

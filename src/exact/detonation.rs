@@ -40,6 +40,7 @@ impl ExactKind for DetonationSpec {
     fn check(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
         let context = Context {
             dim: scene.dim,
+            geometry: scene.geometry,
             materials,
         };
         if !scene.is_planar_line() {
@@ -90,6 +91,7 @@ impl ExactKind for DetonationSpec {
         let materials = scene.materials();
         let context = Context {
             dim: scene.dim,
+            geometry: scene.geometry,
             materials: &materials,
         };
         let (explosive, _) = scene

@@ -51,6 +51,7 @@ impl ExactKind for ReactorSpec {
     fn check(&self, scene: &Scene, materials: &Materials) -> Result<(), (String, String)> {
         let context = Context {
             dim: scene.dim,
+            geometry: scene.geometry,
             materials,
         };
         let kinetics = scene.effects.kinetics.as_ref();
@@ -125,6 +126,7 @@ impl ReactorSolution {
         let materials = scene.materials();
         let context = Context {
             dim: scene.dim,
+            geometry: scene.geometry,
             materials: &materials,
         };
         let method = match reference {

@@ -34,6 +34,7 @@ pub struct ZndSpec {
 fn driven_gas(scene: &Scene, materials: &Materials) -> Option<HeatRelease> {
     let context = Context {
         dim: scene.dim,
+        geometry: scene.geometry,
         materials,
     };
     let kinetics = scene.effects.kinetics.as_ref()?;

@@ -1,6 +1,6 @@
 //! A scene's point blast: energy deposited on top of the regions' state.
 
-use super::{check_axes, is_default, Scene};
+use super::{is_default, Scene};
 use serde::{Deserialize, Serialize};
 
 /// Energy deposited at a point, kernel-weighted over the particles within
@@ -35,19 +35,7 @@ pub enum Ambient {
 
 impl Blast {
     pub(super) fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
-        check_axes(&self.center, scene.dim, "blast.center")?;
-        if scene.geometry.is_curvilinear() && self.center[0] != 0.0 {
-            return Err((
-                "blast.center".into(),
-                format!("on a radius the centre is r = 0 (got {:?})", self.center),
-            ));
-        }
-        if !scene.domain.contains(&self.center) {
-            return Err((
-                "blast.center".into(),
-                format!("must lie inside the domain (got {:?})", self.center),
-            ));
-        }
+        scene.check_center(&self.center, "blast.center")?;
         for (key, value) in [
             ("blast.energy", self.energy),
             ("blast.radius_in_h", self.radius_in_h),

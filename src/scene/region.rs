@@ -236,7 +236,11 @@ impl Region {
                 },
             );
         };
-        let context = Context { dim, materials };
+        let context = Context {
+            dim,
+            geometry: scene.geometry,
+            materials,
+        };
         if materials.reacts(material) && !scene.effects.advances(material, &context) {
             return fail(
                 "material",

@@ -1,15 +1,33 @@
 //! Boundaries as the pair passes see them: periodic axes wrap (the support
 //! must stay below half the box), walls are mirror particles appended after
 //! the N real ones for one evaluation, and so is a radius's centre.
+//!
+//! Which particles are mirrored across which planes is planned once and
+//! kept, like the neighbour list whose rows name the mirrors by index: the
+//! mirrors are made afresh from the plan at each evaluation (their sources
+//! moved), and the plan is made again only when a particle it does not
+//! mirror across a plane comes within a support of that plane.
 
-use super::{Breakdown, Solver};
-use crate::domain::Boundary;
+use super::{Breakdown, Solver, H_GROWTH};
+use crate::domain::{Boundary, Domain};
 use crate::effects::{Effect, Fault};
 use crate::kernel::SUPPORT;
 use crate::space::Vector;
 
+/// Which particles are mirrored across which planes. Plane bit 2k is axis
+/// k's lower end, 2k + 1 its upper end.
+#[derive(Default)]
+pub(super) struct MirrorPlan {
+    /// Per mirrored particle, in index order, the planes it is mirrored across.
+    planes: Vec<(u32, u8)>,
+    /// Per mirror, in the order they are appended, its source.
+    sources: Vec<u32>,
+}
+
 impl<const D: usize, E: Effect> Solver<D, E> {
-    /// Checks the periodic reach and appends the wall mirrors; returns the
+    /// Checks the periodic reach and appends the mirrors, planning them
+    /// again (and dropping the neighbour list that named the old ones)
+    /// where the kept plan no longer covers every support; returns the
     /// mirrors' sources. An open domain needs neither, nor the largest h.
     pub(super) fn prepare_boundaries(&mut self) -> Result<Vec<u32>, Breakdown> {
         let domain = self.config.domain;
@@ -18,49 +36,79 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
         let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
         self.check_periodic_reach(h_max)?;
-        Ok(self.append_mirrors(self.reach(h_max)))
+        if !self.mirror_plan_covers(SUPPORT * H_GROWTH * h_max) {
+            self.mirror_plan = self.plan_mirrors(self.reach(h_max));
+            self.neighbors = None;
+        }
+        self.append_mirrors();
+        Ok(self.mirror_plan.sources.clone())
     }
 
-    /// Mirror copies of the particles within `reach` of a wall (or of a
-    /// radius's centre), reflected across it (and across both walls near a
-    /// corner). Returns their sources.
-    fn append_mirrors(&mut self, reach: f64) -> Vec<u32> {
-        let domain = self.config.domain;
-        let n = self.particles.len();
-        let mut sources = Vec::new();
-        if !domain.boundary.contains(&Boundary::Wall) && self.line.is_none() {
-            return sources;
+    /// The planes axis k mirrors across, with whether each does: a wall's
+    /// two ends, a radius's centre.
+    fn planes(&self, k: usize) -> [(bool, f64); 2] {
+        let domain = &self.config.domain;
+        let wall = domain.boundary[k] == Boundary::Wall;
+        let lower = wall || (self.line.is_some() && k == 0);
+        [(lower, domain.lower[k]), (wall, domain.upper[k])]
+    }
+
+    /// Per particle, the planes within `reach` of it, for those near any.
+    fn plan_mirrors(&self, reach: f64) -> MirrorPlan {
+        let mut plan = MirrorPlan::default();
+        for (i, x) in self.particles.x.iter().enumerate() {
+            let near = self.planes_within(x, reach);
+            if near != 0 {
+                plan.planes.push((i as u32, near));
+                let images = mirror_images(&self.config.domain, near, x, &Vector::zero());
+                plan.sources
+                    .extend(std::iter::repeat_n(i as u32, images.len()));
+            }
         }
-        let centre = self.line.is_some();
-        // the planes axis k mirrors across: a wall's two ends, a radius's centre
-        let planes = |k: usize| {
-            let wall = domain.boundary[k] == Boundary::Wall;
-            let lower = wall || (centre && k == 0);
-            [(lower, domain.lower[k]), (wall, domain.upper[k])]
-        };
-        for i in 0..n {
-            // Per axis: the coordinates this particle's images take (itself first).
-            let mut images: Vec<(Vector<D>, Vector<D>)> =
-                vec![(self.particles.x[i], self.particles.v[i])];
-            for k in 0..D {
-                let x = self.particles.x[i][k];
-                for (_, wall) in planes(k).into_iter().filter(|(mirrors, _)| *mirrors) {
-                    if (x - wall).abs() < reach {
-                        for m in 0..images.len() {
-                            let (mut xm, mut vm) = images[m];
-                            xm[k] = 2.0 * wall - xm[k];
-                            vm[k] = -vm[k];
-                            images.push((xm, vm));
-                        }
-                    }
+        plan
+    }
+
+    /// Whether every particle is farther than `support` from each plane the
+    /// plan does not mirror it across, so that no missing mirror is within
+    /// a support of any particle.
+    fn mirror_plan_covers(&self, support: f64) -> bool {
+        let mut planned = self.mirror_plan.planes.iter().peekable();
+        self.particles.x.iter().enumerate().all(|(i, x)| {
+            let mirrored = match planned.peek() {
+                Some(&&(source, planes)) if source as usize == i => {
+                    planned.next();
+                    planes
+                }
+                _ => 0,
+            };
+            self.planes_within(x, support) & !mirrored == 0
+        }) && planned.next().is_none()
+    }
+
+    /// The planes (as bits) within `reach` of position x.
+    fn planes_within(&self, x: &Vector<D>, reach: f64) -> u8 {
+        let mut near = 0;
+        for k in 0..D {
+            for (side, (mirrors, plane)) in self.planes(k).into_iter().enumerate() {
+                if mirrors && (x[k] - plane).abs() < reach {
+                    near |= 1 << (2 * k + side);
                 }
             }
-            for &(x, v) in &images[1..] {
+        }
+        near
+    }
+
+    /// Mirror copies of the planned particles, reflected across their
+    /// planes (and across both near a corner), at their current positions.
+    fn append_mirrors(&mut self) {
+        let domain = self.config.domain;
+        for &(i, planes) in &self.mirror_plan.planes {
+            let i = i as usize;
+            let (x, v) = (self.particles.x[i], self.particles.v[i]);
+            for (x, v) in mirror_images(&domain, planes, &x, &v) {
                 self.particles.push_copy(i, x, v);
-                sources.push(i as u32);
             }
         }
-        sources
     }
 
     /// Periodic minimum images are unique only while the support stays below half the box.
@@ -100,4 +148,28 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 /// support's volume again, which lets the list serve several steps.
 fn skin_factor<const D: usize>() -> f64 {
     1.5_f64.powf(1.0 / D as f64)
+}
+
+/// The images of a particle at x moving at v across `planes` (bits as in
+/// `MirrorPlan`), and across each pair of them on different axes (a corner).
+fn mirror_images<const D: usize>(
+    domain: &Domain<D>,
+    planes: u8,
+    x: &Vector<D>,
+    v: &Vector<D>,
+) -> Vec<(Vector<D>, Vector<D>)> {
+    let mut images = vec![(*x, *v)];
+    for k in 0..D {
+        for (side, plane) in [domain.lower[k], domain.upper[k]].into_iter().enumerate() {
+            if planes & (1 << (2 * k + side)) != 0 {
+                for m in 0..images.len() {
+                    let (mut xm, mut vm) = images[m];
+                    xm[k] = 2.0 * plane - xm[k];
+                    vm[k] = -vm[k];
+                    images.push((xm, vm));
+                }
+            }
+        }
+    }
+    images.split_off(1)
 }

@@ -28,6 +28,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let placeholder = ForceTerms {
             kernel: self.config.kernel.at(1.0),
             pressure: 0.0,
+            volume: 1.0,
         };
         self.force_terms.resize(len, placeholder);
         self.kernel_rho.resize(len, 0.0);
@@ -92,12 +93,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     return DensityStatus::default();
                 }
                 let mut tried: f64 = 0.0;
+                let weight = |j: usize| config.density.weight(m[j]);
                 let mut sums = |h: f64| {
                     if SUPPORT * h > list.radius(i) {
                         tried = tried.max(h);
                     }
-                    let masses = list.row(i, x, &config.domain).map(|(j, _, r)| (m[j], r));
-                    density_sums(&kernel, m[i], masses, h)
+                    let weights = list
+                        .row(i, x, &config.domain)
+                        .map(|(j, _, r)| (weight(j), r));
+                    density_sums(&kernel, weight(i), weights, h)
                 };
                 // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at
                 // set-up), with the kernel's ρ
@@ -108,7 +112,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     *h
                 };
                 let solution =
-                    match effects.solve_smoothing::<D>(m[i], config.eta, carried, &mut sums) {
+                    match effects.solve_smoothing::<D>(weight(i), config.eta, carried, &mut sums) {
                         Smoothing::Fixed => {
                             let (rho, _) = sums(*h);
                             let state = DensityState {
@@ -124,13 +128,20 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 match solution {
                     _ if tried > 0.0 => DensityStatus::OUTGROWN,
                     Smoothing::Solved(state, iterations) => {
-                        // on a radius, ρ = λ / ĝ (`curvilinear`)
+                        // the sum y weighs by x, λ = (m / x) y, and on a
+                        // radius ρ = λ / ĝ (`curvilinear`)
                         let measure = line.map_or(1.0, |line| line.at(x[i][0], state.h).value);
-                        (*h, *kernel_rho, *omega) = (state.h, state.rho, state.omega);
-                        *rho = state.rho / measure;
+                        (*h, *omega) = (state.h, state.omega);
+                        *kernel_rho = state.rho * (m[i] / weight(i));
+                        *rho = *kernel_rho / measure;
                         let eos;
-                        (eos, *terms) =
-                            ForceTerms::of(config, effects, (i, material[i]), state, (*rho, e[i]));
+                        (eos, *terms) = ForceTerms::of(
+                            config,
+                            effects,
+                            (i, material[i], m[i]),
+                            state,
+                            (*rho, e[i]),
+                        );
                         (*p, *c) = (eos.p, eos.c);
                         DensityStatus {
                             iterations,

@@ -47,6 +47,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     let ForceTerms {
                         kernel: kernel_i,
                         pressure: pressure_i,
+                        volume: volume_i,
                     } = terms[i];
                     let (v_i, c_i, rho_i) = (p.v[i], p.c[i], kernel_rho[i]);
                     let mut a = Vector::zero();
@@ -64,9 +65,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         let w = (v_i - p.v[j]).dot(&unit);
                         // (p/Ωρ²)_i ∇W_i + (p/Ωρ²)_j ∇W_j along the unit vector,
                         // and for de/dt (p/Ωρ²)_i ∇W_i, before the effects' terms
+                        // (in the sums' weights, scaled to the mass-weighted m_j)
+                        let weights = volume_i * terms[j].volume;
                         let mut force = PairForce {
-                            push: pressure_i * f_i + terms[j].pressure * f_j,
-                            heat: pressure_i * f_i,
+                            push: (pressure_i * f_i + terms[j].pressure * f_j) * weights,
+                            heat: pressure_i * f_i * weights,
                             signal: c_i + p.c[j] - w.min(0.0),
                         };
                         let pair = Pair {
@@ -92,7 +95,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                             wall -= push;
                         }
                         dedt += p.m[j] * force.heat * w;
-                        compression += p.m[j] * f_i * w;
+                        compression += p.m[j] * terms[j].volume * f_i * w;
                     }
                     if let Some(line) = line {
                         // the hoop terms, booked with the centre's push
@@ -106,8 +109,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     (*a_i, *dedt_i, *signal_i) =
                         (a, dedt + effects.pair_heating(i, p, sum), signal);
                     *wall_i = wall;
-                    // dρ_i/dt = (1/Ω_i) Σ_j m_j v_ij·∇W_ij(h_i)
-                    *density_rate_i = compression / p.omega[i];
+                    // dλ_i/dt = (m_i / Ω_i x_i) Σ_j x_j v_ij·∇W_ij(h_i)
+                    *density_rate_i = compression / (p.omega[i] * volume_i);
                 },
             );
         (self.particles.a, self.particles.dedt, self.particles.signal) = (a, dedt, signal);

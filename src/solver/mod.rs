@@ -21,7 +21,7 @@ mod time_bins;
 pub use audit::Breakdown;
 pub use ledger::Ledger;
 
-use crate::density::DensityState;
+use crate::density::{DensityEstimate, DensityState};
 use crate::domain::Domain;
 use crate::effects::{Effect, Evaluation, Fault, Registered, Source};
 use crate::geometry::Geometry;
@@ -161,6 +161,8 @@ pub struct SolverConfig<const D: usize> {
     pub time_step: TimeStepControl,
     /// What a 1D line stands for (planar in 2D and 3D).
     pub geometry: Geometry,
+    /// What the density sums weigh each particle by.
+    pub density: DensityEstimate,
 }
 
 /// Wall-clock seconds spent in each phase of the step.
@@ -220,6 +222,8 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     /// Kept across steps while it covers every support.
     neighbors: Option<NeighborList<D>>,
     neighbor_list_builds: u64,
+    /// The walls' and the centre's mirrors, kept with the neighbour list.
+    mirror_plan: boundaries::MirrorPlan,
     /// Per particle (mirrors included), from the density pass for the pair passes.
     force_terms: Vec<ForceTerms<D>>,
     /// A radius's smoothed measure (none for a planar scene).
@@ -283,6 +287,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             timings: PhaseTimings::default(),
             neighbors: None,
             neighbor_list_builds: 0,
+            mirror_plan: Default::default(),
             force_terms: Vec::new(),
             line,
             kernel_rho: Vec::new(),
@@ -589,9 +594,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         mirror_sources: &[u32],
     ) -> Result<(), Breakdown> {
         let started = Instant::now();
-        // Mirrors are made afresh each evaluation, so their rows cannot be kept.
-        let kept = mirror_sources.is_empty() && self.neighbors_still_cover();
-        if !kept {
+        if !self.neighbors_still_cover() {
             self.rebuild_neighbors(self.particles.h.clone());
         }
         self.timings.neighbors += started.elapsed().as_secs_f64();
@@ -662,31 +665,39 @@ pub enum Pass {
     Forces,
 }
 
-/// A particle's kernel at its h and p/(Ωρ²): worked out once per particle
-/// rather than once per pair.
+/// A particle's kernel at its h, p/(Ωρ²) and x/m: worked out once per
+/// particle rather than once per pair.
 #[derive(Clone, Copy)]
 struct ForceTerms<const D: usize> {
     kernel: KernelAt<D>,
+    /// p/(Ω y ρ) (m/x), with y the kernel sum weighted by x: P/(Ω y²) on
+    /// a radius (P = ĝ p) and with number densities, p/(Ω ρ²) otherwise.
     pressure: f64,
+    /// The particle's weight in the sums over its mass, x/m (1 with mass
+    /// densities): a pair's pressure terms are (x_i x_j / m_i m_j) times
+    /// the mass-weighted ones.
+    volume: f64,
 }
 
 impl<const D: usize> ForceTerms<D> {
-    /// Particle i's pressure and sound speed from its EOS at density `rho`
-    /// and energy `e`, and its terms for the force pass from its density
-    /// state (the kernel's: p/(Ω λ ρ) = P/(Ω λ²) on a radius).
+    /// Particle i, of mass m, with pressure and sound speed from its EOS at
+    /// density `rho` and energy `e`, and its terms for the force pass from
+    /// its density state (the kernel sum's).
     fn of<E: Effect>(
         config: &SolverConfig<D>,
         effects: &E,
-        (i, material): (usize, u32),
+        (i, material, m): (usize, u32, f64),
         state: DensityState,
         (rho, e): (f64, f64),
     ) -> (EosOutput, Self) {
         let mut local = MaterialState::new(rho, e);
         effects.material_state(i, material, &mut local);
         let eos = config.materials.evaluate(material as usize, &local);
+        let volume = config.density.weight(m) / m;
         let terms = Self {
             kernel: config.kernel.at(state.h),
-            pressure: eos.p / (state.omega * state.rho * rho),
+            pressure: eos.p / volume / (state.omega * state.rho * rho),
+            volume,
         };
         (eos, terms)
     }
@@ -717,6 +728,7 @@ mod tests {
             .expect("an effects table")
             .build(&Context {
                 dim: 1,
+                geometry: Geometry::Planar,
                 materials: &materials,
             });
         let config = SolverConfig {
@@ -738,6 +750,7 @@ mod tests {
                 mode: StepMode::Global,
             },
             geometry: Geometry::Planar,
+            density: DensityEstimate::Mass,
         };
         let particles = Particles::new(
             (0..n).map(|i| Vector([(i as f64 + 0.5) * dx])).collect(),

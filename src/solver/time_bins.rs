@@ -417,7 +417,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         };
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
         let p = &mut self.particles;
-        let (e, omega, material) = (&p.e, &p.omega, &p.material);
+        let (e, m, omega, material) = (&p.e, &p.m, &p.omega, &p.material);
         (
             &mut p.rho,
             &mut p.h,
@@ -436,13 +436,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 let elapsed = t - bins.evaluated_at[i];
                 *rho = bins.rho_evaluated[i] * (rate * elapsed).exp();
                 *h = bins.h_evaluated[i] * (-rate * elapsed / D as f64).exp();
+                // the kernel sum y = (x / m) ρ on a planar line
                 let state = DensityState {
                     h: *h,
-                    rho: *rho,
+                    rho: *rho * (config.density.weight(m[i]) / m[i]),
                     omega: omega[i],
                 };
                 let (eos, force_terms) =
-                    ForceTerms::of(config, effects, (i, material[i]), state, (*rho, e[i]));
+                    ForceTerms::of(config, effects, (i, material[i], m[i]), state, (*rho, e[i]));
                 (*pressure, *c, *terms) = (eos.p, eos.c, force_terms);
             });
     }

@@ -4,8 +4,10 @@
 mod common;
 
 mod bad_inputs;
+mod blast_scaling;
 mod cj_exact;
 mod cli;
+mod density_estimate;
 mod effect_contract;
 mod equilibrium;
 mod fuzz_scene;

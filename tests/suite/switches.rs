@@ -152,3 +152,38 @@ fn switched_dissipation_acts_at_the_contact_and_conserves_momentum() {
     assert!(contact > 0.3, "largest α_u at the contact {contact}");
     assert!(quiet < 1e-6, "largest α_u in the still gas {quiet}");
 }
+
+#[test]
+fn on_a_radius_the_switch_reads_the_divergence_with_its_hoop_strains() {
+    // Noh's uniform inflow, v = −1, before the shock reaches r = 0.4: ∇·v =
+    // −(j − 1)/r, which ∂v/∂r alone (zero) misses. With a negligible decay
+    // (c ≈ 1e-3), Morris & Monaghan's α follows dα/dt = −∇·v (α_max − α)
+    // along r = r0 − t: α = 1 − (1 − α_min) (r/r0)^(j − 1) at t = 0.05,
+    // α_min on a line (j = 1). Measured: within 7.8e-4 (cylinder), 9.0e-4
+    // (sphere) and 8e-16 (line)
+    let switch = ViscositySwitchSpec::MorrisMonaghan {
+        alpha_min: 0.05,
+        decay: 0.1,
+    };
+    for (scene, hoop_axes) in [
+        ("hard/noh1d.toml", 0.0),
+        ("hard/noh_cylindrical.toml", 1.0),
+        ("hard/noh_spherical.toml", 2.0),
+    ] {
+        let mut scene = with_viscosity_switch(common::scene(scene, 400), switch);
+        scene.end_time = 0.05;
+        let outcome = run(&scene);
+        let last = outcome.snapshots.last().unwrap();
+        let alpha = field(last, "alpha_viscosity");
+        for i in (0..last.len()).filter(|&i| (0.4..0.6).contains(&last.x[0][i].abs())) {
+            let r = last.x[0][i].abs();
+            let expected = 1.0 - 0.95 * (r / (r + 0.05)).powf(hoop_axes);
+            assert!(
+                (alpha[i] / expected - 1.0).abs() < 2e-3,
+                "{}: α {} at r = {r}, expected {expected}",
+                scene.name,
+                alpha[i]
+            );
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! Helpers shared by the integration tests.
 
+use blastsph::density::DensityEstimate;
 use blastsph::domain::{Boundary, Domain};
 use blastsph::effects::smoothing::AdaptiveSmoothingSpec;
 use blastsph::effects::{Context, EffectsSpec, Registered};
@@ -51,6 +52,7 @@ pub fn open_line(length: f64, materials: Materials) -> SolverConfig<1> {
             mode: StepMode::Global,
         },
         geometry: Geometry::Planar,
+        density: DensityEstimate::Mass,
     }
 }
 
@@ -74,6 +76,7 @@ pub fn gas_line(h_start: f64) -> (SolverConfig<1>, Registered, Particles<1>) {
     }
     .build(&Context {
         dim: 1,
+        geometry: Geometry::Planar,
         materials: &config.materials,
     });
     (config, effects, particles)
