@@ -60,9 +60,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             let near = self.planes_within(x, reach);
             if near != 0 {
                 plan.planes.push((i as u32, near));
-                let images = mirror_images(&self.config.domain, near, x, &Vector::zero());
-                plan.sources
-                    .extend(std::iter::repeat_n(i as u32, images.len()));
+                // each plane doubles the images (`mirror_images`), itself not one
+                let images = (1 << near.count_ones()) - 1;
+                plan.sources.extend(std::iter::repeat_n(i as u32, images));
             }
         }
         plan
