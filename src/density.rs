@@ -30,6 +30,13 @@ impl DensityEstimate {
             DensityEstimate::Number => 1.0,
         }
     }
+
+    /// x/m of a particle of mass m: the kernel sum it reads is this times
+    /// its density (1 with mass weights).
+    #[inline]
+    pub fn weight_per_mass(self, m: f64) -> f64 {
+        self.weight(m) / m
+    }
 }
 
 /// One particle's density state at smoothing length h.

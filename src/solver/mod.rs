@@ -693,7 +693,7 @@ impl<const D: usize> ForceTerms<D> {
         let mut local = MaterialState::new(rho, e);
         effects.material_state(i, material, &mut local);
         let eos = config.materials.evaluate(material as usize, &local);
-        let volume = config.density.weight(m) / m;
+        let volume = config.density.weight_per_mass(m);
         let terms = Self {
             kernel: config.kernel.at(state.h),
             pressure: eos.p / volume / (state.omega * state.rho * rho),

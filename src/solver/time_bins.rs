@@ -439,7 +439,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 // the kernel sum y = (x / m) ρ on a planar line
                 let state = DensityState {
                     h: *h,
-                    rho: *rho * (config.density.weight(m[i]) / m[i]),
+                    rho: *rho * config.density.weight_per_mass(m[i]),
                     omega: omega[i],
                 };
                 let (eos, force_terms) =
