@@ -71,10 +71,27 @@ pub struct Estimate {
     pub snapshots: f64,
 }
 
+/// The particles a scene lays out, and the key that sets most of them:
+/// `particles.count`, or a round region's own `count` or `spacing` (its
+/// lattice is made in its bounding box before the shape is carved).
+fn particle_count(scene: &Scene) -> (f64, String) {
+    let mut largest = (scene.particles.count as f64, "particles.count".to_string());
+    let mut total = largest.0;
+    for (k, region) in scene.regions.iter().enumerate() {
+        if let Some((n, key)) = region.own_round_layout(scene.dim) {
+            total += n;
+            if n > largest.0 {
+                largest = (n, format!("regions[{k}].{key}"));
+            }
+        }
+    }
+    (total, largest.1)
+}
+
 impl Estimate {
     /// The estimate of a run of `scene`.
     pub fn of(scene: &Scene) -> Self {
-        let n = scene.particles.count as f64;
+        let (n, _) = particle_count(scene);
         Self {
             solver: n * BYTES_PER_PARTICLE,
             snapshots: scene.snapshot_times().len() as f64 * n * SNAPSHOT_BYTES_PER_PARTICLE,
@@ -85,13 +102,13 @@ impl Estimate {
     /// not, as (scene key, reason); a warning where it takes most of it.
     pub fn check(&self, scene: &Scene, available: f64) -> Result<Option<String>, (String, String)> {
         let gib = |bytes: f64| bytes / (1u64 << 30) as f64;
-        let n = scene.particles.count;
+        let (n, key) = particle_count(scene);
         let total = self.solver + self.snapshots;
         if self.solver > available {
             return Err((
-                "particles.count".into(),
+                key,
                 format!(
-                    "{n} particles need about {:.1} GiB, more than the {:.1} GiB this machine has available",
+                    "{n:.0} particles need about {:.1} GiB, more than the {:.1} GiB this machine has available",
                     gib(self.solver),
                     gib(available)
                 ),
@@ -101,7 +118,7 @@ impl Estimate {
             return Err((
                 "output_times".into(),
                 format!(
-                    "{} snapshots of {n} particles need about {:.1} GiB with the run, more than the {:.1} GiB this machine has available",
+                    "{} snapshots of {n:.0} particles need about {:.1} GiB with the run, more than the {:.1} GiB this machine has available",
                     scene.snapshot_times().len(),
                     gib(total),
                     gib(available)

@@ -3,10 +3,10 @@
 
 use crate::density::DensityEstimate;
 use crate::domain::Boundary;
-use crate::effects::{Context, EffectsSpec, FileError};
+use crate::effects::{Context, EffectSpec, EffectsSpec, FileError};
 use crate::geometry::Geometry;
 use crate::kernel::KernelKind;
-use crate::materials::{Explosive, MaterialSpec, Materials};
+use crate::materials::{Explosive, MaterialSpec, MaterialState, Materials};
 use crate::solver::{StepMode, TimeStepControl};
 use crate::table::{self, bounded, TableError};
 use serde::{Deserialize, Serialize};
@@ -160,7 +160,7 @@ pub struct KernelSpec {
 impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Unreadable {
+        let text = crate::table::read_input(path).map_err(|e| SceneError::Unreadable {
             file: path.to_path_buf(),
             reason: e.to_string(),
         })?;
@@ -185,7 +185,7 @@ impl Scene {
         let folder = file.parent().unwrap_or(Path::new(""));
         let read = |relative: &Path| {
             let path = folder.join(relative);
-            match std::fs::read_to_string(&path) {
+            match crate::table::read_input(&path) {
                 Ok(text) => Ok((path, text)),
                 Err(e) => Err(FileError {
                     file: path,
@@ -194,20 +194,23 @@ impl Scene {
                 }),
             }
         };
-        scene
-            .effects
-            .load_files(&read)
-            .map_err(|e| match e.key.as_str() {
+        scene.effects.load_files(&read).map_err(|e| {
+            let at_fault = match e.file.as_os_str().is_empty() {
+                true => file.to_path_buf(),
+                false => e.file,
+            };
+            match e.key.as_str() {
                 "" => SceneError::Malformed {
-                    file: e.file,
+                    file: at_fault,
                     reason: e.reason,
                 },
                 _ => SceneError::Invalid {
-                    file: e.file,
+                    file: at_fault,
                     key: e.key,
                     reason: e.reason,
                 },
-            })?;
+            }
+        })?;
         scene.revalidate(file)?;
         Ok(scene)
     }
@@ -360,12 +363,14 @@ impl Scene {
                     .into(),
             );
         }
-        self.effects.validate(&Context {
+        let context = Context {
             dim: self.dim,
             geometry: self.geometry,
             materials: &materials,
-        })?;
+        };
+        self.effects.validate(&context)?;
         self.validate_regions(&materials)?;
+        self.validate_initial_states(&context)?;
         if let Some(burn) = &self.effects.burn {
             if !self.domain.contains(&burn.origin) {
                 return fail(
@@ -459,6 +464,43 @@ impl Scene {
         let d = &self.domain;
         let volume: f64 = (0..self.dim).map(|k| d.upper[k] - d.lower[k]).product();
         (volume / self.particles.count as f64).powf(1.0 / self.dim as f64)
+    }
+
+    /// Every region's initial state has a finite pressure ≥ 0 and sound speed
+    /// under its material's EOS, read with the composition the kinetics
+    /// start it at (a gas mixture's energy below its chemical energy has
+    /// none): refused here rather than at step 0.
+    fn validate_initial_states(&self, context: &Context) -> Result<(), (String, String)> {
+        let kinetics =
+            (self.effects.kinetics.as_ref()).map(|spec| EffectSpec::build(spec, context));
+        for (r, region) in self.regions.iter().enumerate() {
+            let id = region.material_id(context.materials).expect("validated");
+            let e = region.energy(context.materials);
+            let state = match &kinetics {
+                Some(kinetics) if kinetics.material() == id => {
+                    kinetics.initial_state(region.rho, e)
+                }
+                _ => MaterialState::new(region.rho, e),
+            };
+            let out = context.materials.evaluate(id, &state);
+            // the solver stops on a negative pressure at step 0 too
+            if !(out.p >= 0.0 && out.p.is_finite() && out.c.is_finite()) {
+                let key = if region.e.is_some() { "e" } else { "p" };
+                return Err((
+                    format!("regions[{r}].{key}"),
+                    format!(
+                        "`{}` at ρ = {}, e = {e} has p = {}, c = {}: no state the solver runs \
+                         (a gas mixture's e must exceed the chemical energy of the \
+                         composition it starts at)",
+                        context.materials.name(id),
+                        region.rho,
+                        out.p,
+                        out.c
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn validate_regions(&self, materials: &Materials) -> Result<(), (String, String)> {

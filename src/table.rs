@@ -1,9 +1,34 @@
 //! TOML read into the typed tables of scene, study and mechanism files,
 //! each error naming the key at fault (`regions[0].rho`) with its reason
 //! (from text, also the line and the text there), the input a reason
-//! echoes cut short.
+//! echoes cut short. The files are read with a size limit, so that a path
+//! to an endless file (`/dev/zero`) is refused instead of filling the memory.
 
 use serde::de::DeserializeOwned;
+use std::io::Read;
+use std::path::Path;
+
+/// The largest scene, study or mechanism file read: far beyond any a
+/// person writes.
+pub const MAX_INPUT_BYTES: u64 = 16 << 20;
+
+/// The text of an input file of at most `MAX_INPUT_BYTES`.
+pub fn read_input(path: &Path) -> std::io::Result<String> {
+    let mut text = String::new();
+    std::fs::File::open(path)?
+        .take(MAX_INPUT_BYTES + 1)
+        .read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "larger than the {} MiB an input file may be",
+                MAX_INPUT_BYTES >> 20
+            ),
+        ));
+    }
+    Ok(text)
+}
 
 /// Why a table could not be read: the key at fault (empty for the text as
 /// a whole) and the reason.

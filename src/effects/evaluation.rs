@@ -3,12 +3,18 @@
 //! evaluation. With a global step every particle is evaluated at once; with
 //! individual steps only those whose step ends now, each after its own step.
 
+use std::time::Instant;
+
 /// When and for whom the rates are evaluated.
 #[derive(Clone, Copy, Debug)]
 pub struct Evaluation<'a> {
     /// The time of the evaluation.
     pub t: f64,
     since: Since<'a>,
+    /// When the run's wall-time limit is reached, if it has one: an effect
+    /// whose pass is long (the kinetics' substeps) skips its remaining work
+    /// after it, and the solver then stops the run.
+    deadline: Option<Instant>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -28,6 +34,7 @@ impl<'a> Evaluation<'a> {
         Self {
             t,
             since: Since::All(previous),
+            deadline: None,
         }
     }
 
@@ -39,7 +46,19 @@ impl<'a> Evaluation<'a> {
                 active,
                 evaluated_at,
             },
+            deadline: None,
         }
+    }
+
+    /// The evaluation with the run's wall-time limit.
+    pub fn with_deadline(self, deadline: Option<Instant>) -> Self {
+        Self { deadline, ..self }
+    }
+
+    /// Whether the run's wall-time limit has passed.
+    pub fn past_deadline(&self) -> bool {
+        self.deadline
+            .is_some_and(|deadline| Instant::now() >= deadline)
     }
 
     /// The time since particle i's previous evaluation, if this one

@@ -59,9 +59,11 @@ pub struct Context<'a> {
 /// Why a file an effect's table names (a mechanism) could not be used.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FileError {
-    /// The file's path, joined to the scene's folder.
+    /// The file at fault: the named file's path, joined to the scene's
+    /// folder, or empty for the scene itself (the named file cannot be read).
     pub file: PathBuf,
-    /// The key inside the file ("" for the whole file).
+    /// The key inside that file ("" for the whole file); in the scene, the
+    /// key inside the effect's table.
     pub key: String,
     /// What is wrong with it.
     pub reason: String,

@@ -204,14 +204,62 @@ macro_rules! registry {
                         (format!("effects.{}.{key}", stringify!($name)).trim_end_matches('.').to_string(), reason)
                     })?;
                 })*
+                self.check_drivers(context)?;
+                self.check_columns(context)
+            }
+
+            /// Each material's reaction is advanced by one effect at most:
+            /// two would each release its energy.
+            fn check_drivers(&self, context: &Context) -> Result<(), (String, String)> {
+                for material in 0..context.materials.len() {
+                    let mut drivers = [$(
+                        (stringify!($name), self.$name.as_ref().is_some_and(|spec| spec.advances(material, context))),
+                    )*]
+                    .into_iter()
+                    .filter_map(|(name, drives)| drives.then_some(name));
+                    if let (Some(first), Some(second)) = (drivers.next(), drivers.next()) {
+                        return Err((
+                            format!("effects.{second}"),
+                            format!(
+                                "`{}` is already driven by effects.{first}: a material's reaction has one model",
+                                context.materials.name(material)
+                            ),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+
+            /// Every output column is one effect's: a species named like
+            /// another effect's field would hide it in the snapshots.
+            fn check_columns(&self, context: &Context) -> Result<(), (String, String)> {
+                let built = self.build(context);
+                let mut owners: Vec<(String, &str)> = Vec::new();
+                $(if let Some(effect) = &built.$name {
+                    let mut fields = Vec::new();
+                    $crate::effects::Effect::fields(effect, &mut fields);
+                    for (column, _) in fields {
+                        if let Some((_, owner)) = owners.iter().find(|(c, _)| *c == column) {
+                            return Err((
+                                format!("effects.{}", stringify!($name)),
+                                format!("its output column `{column}` is also a column of effects.{owner}: rename one"),
+                            ));
+                        }
+                        owners.push((column, stringify!($name)));
+                    }
+                })*
                 Ok(())
             }
 
             /// Reads the files the switched-on effects' tables name, each
-            /// through `read` (the scene loader's).
+            /// through `read` (the scene loader's); an error in the scene
+            /// itself is keyed `effects.<name>.<key>`.
             pub fn load_files(&mut self, read: &ReadFile) -> Result<(), FileError> {
                 $(if let Some(spec) = &mut self.$name {
-                    spec.load_files(read)?;
+                    spec.load_files(read).map_err(|e| match e.file.as_os_str().is_empty() {
+                        true => FileError { key: format!("effects.{}.{}", stringify!($name), e.key), ..e },
+                        false => e,
+                    })?;
                 })*
                 Ok(())
             }

@@ -83,6 +83,12 @@ pub trait ExactKind: std::fmt::Debug {
 
     /// The reference of a checked scene; `runs` runs a scene it needs.
     fn build(&self, scene: &Scene, runs: &dyn Runs) -> Result<Box<dyn Reference>, ExactError>;
+
+    /// The scenes `build` will run, each with the key that sizes it, so
+    /// that the harness can estimate them before anything runs.
+    fn runs(&self, _scene: &Scene) -> Vec<(Scene, &'static str)> {
+        Vec::new()
+    }
 }
 
 /// `references! { kind: Table, ... }`: the kinds an `[exact]` table may
@@ -142,6 +148,11 @@ pub fn check(scene: &Scene) -> Result<(), (String, String)> {
         Some(kind) => kind.check(scene, &scene.materials()),
         None => Ok(()),
     }
+}
+
+/// The scenes the scene's reference will run (see [`ExactKind::runs`]).
+pub fn runs(scene: &Scene) -> Result<Vec<(Scene, &'static str)>, (String, String)> {
+    Ok(scene_kind(scene)?.map_or_else(Vec::new, |kind| kind.runs(scene)))
 }
 
 /// What the scene's errors are measured against, in words ("" without an

@@ -1,7 +1,7 @@
 //! The exact solutions as the `study exact` commands print them: a profile
 //! as CSV at evenly spaced points, or a summary as JSON. Every argument is
-//! checked first (a positive, finite time, at least two points, a finite
-//! interval), and every number printed is finite, or the command fails
+//! checked first (a positive, finite time, 2 to `MAX_POINTS` points, a
+//! finite interval), and every number printed is finite, or the command fails
 //! naming what made it so.
 
 use super::cj::{plateau_summary, TaylorWave};
@@ -42,7 +42,11 @@ fn argument(argument: &'static str, reason: impl Into<String>) -> PrintError {
     }
 }
 
-/// A profile's time must be positive and finite, its points at least two.
+/// The most points a profile prints: ten million rows of CSV are about a
+/// gigabyte, beyond any plot or comparison.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// A profile's time must be positive and finite.
 pub fn check_profile(time: f64, points: usize) -> Result<(), PrintError> {
     if !(time > 0.0 && time.is_finite()) {
         return Err(argument(
@@ -50,10 +54,15 @@ pub fn check_profile(time: f64, points: usize) -> Result<(), PrintError> {
             format!("must be positive and finite (got {time})"),
         ));
     }
-    if points < 2 {
+    check_points(points)
+}
+
+/// A profile's points lie in [2, MAX_POINTS].
+fn check_points(points: usize) -> Result<(), PrintError> {
+    if !(2..=MAX_POINTS).contains(&points) {
         return Err(argument(
             "--points",
-            format!("must be at least 2 (got {points})"),
+            format!("must lie in [2, {MAX_POINTS}] (got {points})"),
         ));
     }
     Ok(())
@@ -254,12 +263,7 @@ pub fn znd(
         }
         return write_json(out, &json);
     }
-    if points < 2 {
-        return Err(argument(
-            "--points",
-            format!("must be at least 2 (got {points})"),
-        ));
-    }
+    check_points(points)?;
     let rows = solution
         .profile(points, None)
         .into_iter()

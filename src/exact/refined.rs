@@ -64,6 +64,10 @@ impl ExactKind for RefinedSpec {
         Ok(())
     }
 
+    fn runs(&self, scene: &Scene) -> Vec<(Scene, &'static str)> {
+        vec![(self.refined_scene(scene), "exact.particles")]
+    }
+
     fn build(&self, scene: &Scene, runs: &dyn Runs) -> Result<Box<dyn Reference>, ExactError> {
         let snapshots = runs
             .snapshots(&self.refined_scene(scene))

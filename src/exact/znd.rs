@@ -149,6 +149,14 @@ impl ZndSolution {
     pub fn new(problem: ZndProblem) -> Result<Self, ZndError> {
         problem.validate()?;
         let d_cj = problem.cj_speed();
+        // the CJ quadratic's coefficients overflow for a q beyond f64
+        if !d_cj.is_finite() {
+            return Err(ZndError::InvalidParameter {
+                name: "q",
+                requirement: "small enough that the CJ speed is finite in f64",
+                value: problem.q,
+            });
+        }
         let mut solution = Self {
             problem,
             d_cj,

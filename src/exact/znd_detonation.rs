@@ -46,6 +46,24 @@ fn driven_gas(scene: &Scene, materials: &Materials) -> Option<HeatRelease> {
     (kinetics.advances(id, &context) && kinetics.arrhenius().is_some()).then_some(gas)
 }
 
+/// The ZND problem of the scene's driven gas, its unshocked state and its
+/// kinetics' rate law, if the scene has them.
+fn problem(scene: &Scene, materials: &Materials) -> Option<ZndProblem> {
+    let gas = driven_gas(scene, materials)?;
+    let (k, order, activation) = scene.effects.kinetics.as_ref()?.arrhenius()?;
+    let unshocked = scene.unshocked_region();
+    Some(ZndProblem {
+        gamma: gas.gamma,
+        q: gas.q,
+        rho0: unshocked.rho,
+        p0: unshocked.p?,
+        k,
+        order,
+        activation,
+        overdrive: 1.0,
+    })
+}
+
 impl ExactKind for ZndSpec {
     fn describe(&self) -> &'static str {
         "steady ZND profile at the measured front"
@@ -69,34 +87,33 @@ impl ExactKind for ZndSpec {
                 format!("must be positive (got {})", self.window),
             );
         }
-        fit_from(scene, self.fit_from)
+        fit_from(scene, self.fit_from)?;
+        // the solution's own conditions, keyed by the gas they come from
+        let id = unshocked.material_id(materials).expect("validated");
+        let key = |field: &str| format!("materials[{id}].eos{field}");
+        let problem = problem(scene, materials).expect("a driven gas, checked above");
+        if !(problem.q > 0.0) {
+            return fail(
+                &key(".q"),
+                format!(
+                    "a detonation needs heat release: q must be positive (got {})",
+                    problem.q
+                ),
+            );
+        }
+        ZndSolution::new(problem).map_err(|e| (key(""), e.to_string()))?;
+        Ok(())
     }
 
     fn build(&self, scene: &Scene, _runs: &dyn Runs) -> Result<Box<dyn Reference>, ExactError> {
         let materials = scene.materials();
         let unshocked = scene.unshocked_region();
         let what = "a heat-releasing gas at the upper end, driven by one-step Arrhenius kinetics";
-        let gas = driven_gas(scene, &materials).ok_or_else(|| unsuited("ZND", what))?;
-        let kinetics = scene.effects.kinetics.as_ref();
-        let (k, order, activation) = kinetics
-            .and_then(|k| k.arrhenius())
-            .ok_or_else(|| unsuited("ZND", what))?;
-        let product = kinetics
+        let problem = problem(scene, &materials).ok_or_else(|| unsuited("ZND", what))?;
+        let product = (scene.effects.kinetics.as_ref())
             .and_then(|k| k.product())
             .ok_or_else(|| unsuited("ZND", what))?;
-        let p0 = unshocked
-            .p
-            .ok_or_else(|| unsuited("ZND", "the unshocked pressure p"))?;
-        let solution = ZndSolution::new(ZndProblem {
-            gamma: gas.gamma,
-            q: gas.q,
-            rho0: unshocked.rho,
-            p0,
-            k,
-            order,
-            activation,
-            overdrive: 1.0,
-        })?;
+        let solution = ZndSolution::new(problem)?;
         Ok(Box::new(ZndDetonation::new(
             solution,
             unshocked.v.as_ref().map_or(0.0, |v| v[0]),

@@ -105,6 +105,20 @@ impl EosSpec for Reacting {
             }
             _ => None,
         };
+        // the phase is evaluated with λ in the state's first slot
+        if let Some(reads) = eos.spec().build(names).ok().map(|phase| phase.reads()) {
+            if !reads.is_empty() {
+                return Err((
+                    "unreacted".into(),
+                    format!(
+                        "`{}` reads {} beyond ρ and e, which a reacting material does not carry: \
+                         its unreacted phase must be an EOS of ρ and e alone",
+                        self.unreacted,
+                        reads.join(", ")
+                    ),
+                ));
+            }
+        }
         Ok(Arc::new(Mixed {
             unreacted,
             products,

@@ -169,6 +169,21 @@ impl Region {
         }
     }
 
+    /// A round region's own layout, if it sets one: the points of the
+    /// lattice in its bounding box, which the layout makes before it carves
+    /// the shape, and the key (`count` or `spacing`) that sets it.
+    pub fn own_round_layout(&self, dim: usize) -> Option<(f64, &'static str)> {
+        let shape = self.shape.as_ref()?;
+        let spacing = self.own_spacing(shape.volume(dim), dim)?;
+        let side = 2.0 * shape.radii().1;
+        let key = if self.count.is_some() {
+            "count"
+        } else {
+            "spacing"
+        };
+        Some(((side / spacing).powi(dim as i32), key))
+    }
+
     /// The region's own particle spacing (from `spacing`, or `count` in its
     /// `volume`), if it sets one.
     pub fn own_spacing(&self, volume: f64, dim: usize) -> Option<f64> {

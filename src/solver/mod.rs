@@ -422,15 +422,34 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 "time_step.max_steps reached before the end time",
             );
         }
-        let seconds = self.started.elapsed().as_secs_f64();
-        if control.max_wall_seconds.is_some_and(|max| seconds > max) {
-            return stop(
-                "wall_seconds",
-                seconds,
-                "time_step.max_wall_seconds reached before the end time",
-            );
+        if self
+            .deadline()
+            .is_some_and(|deadline| Instant::now() > deadline)
+        {
+            return self
+                .wall_time_reached("time_step.max_wall_seconds reached before the end time");
         }
         Ok(())
+    }
+
+    /// When `max_wall_seconds` is reached, if it is set (and not beyond
+    /// what the clock can count).
+    fn deadline(&self) -> Option<Instant> {
+        let max = self.config.time_step.max_wall_seconds?;
+        let limit = std::time::Duration::try_from_secs_f64(max).ok()?;
+        self.started.checked_add(limit)
+    }
+
+    /// Stops the run at `max_wall_seconds`, saying where in the step.
+    fn wall_time_reached(&self, reason: &'static str) -> Result<(), Breakdown> {
+        Err(self.breakdown(
+            self.dt_limiting,
+            Fault {
+                quantity: "wall_seconds",
+                value: self.started.elapsed().as_secs_f64(),
+                reason,
+            },
+        ))
     }
 
     /// One step of the stable size, shortened so as to land on `t_stop`
@@ -572,9 +591,16 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let evaluation = match &self.bins {
             Some(bins) => Evaluation::each(t, &bins.active, &bins.evaluated_at),
             None => Evaluation::all(t, self.rates_time),
-        };
+        }
+        .with_deadline(self.deadline());
         self.effects.before_density(&evaluation, &self.particles);
         self.timings.effects += started.elapsed().as_secs_f64();
+        // a long pass (the kinetics' substeps) is not left to run on
+        if evaluation.past_deadline() {
+            return self.wall_time_reached(
+                "time_step.max_wall_seconds reached inside a step, after the effects' pass",
+            );
+        }
         let started = Instant::now();
         self.predict_inactive(t);
         self.timings.density += started.elapsed().as_secs_f64();

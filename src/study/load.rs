@@ -3,6 +3,7 @@
 
 use super::spec::{Axis, Point, StudySpec, Tier, VariantSpec};
 use super::{Quantity, Study, StudyError, Variant};
+use crate::effects::kinetics::check_tolerance;
 use crate::scene::{check_name, Scene};
 use crate::simulation::{self};
 use std::collections::BTreeMap;
@@ -11,7 +12,7 @@ use std::path::{Path, PathBuf};
 impl Study {
     /// Reads the study file and checks every variant's scene before anything runs.
     pub fn load(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|cause| StudyError::Unreadable {
+        let text = crate::table::read_input(path).map_err(|cause| StudyError::Unreadable {
             path: path.to_path_buf(),
             cause,
         })?;
@@ -66,14 +67,19 @@ fn check_counts(counts: &[usize]) -> Result<(), String> {
             "particle counts must be at least {MIN_COUNT} (got {n})"
         ));
     }
-    if let Some((k, n)) = counts
-        .iter()
-        .enumerate()
-        .find(|(k, n)| counts[..*k].contains(n))
-    {
-        return Err(format!("the count {n} is given twice (entry {k})"));
+    if let Some(n) = repeated(counts) {
+        return Err(format!(
+            "the count {n} is given twice: each count runs once"
+        ));
     }
     Ok(())
+}
+
+/// The first value of `list` that an earlier entry already gives.
+fn repeated<T: PartialEq + Copy>(list: &[T]) -> Option<T> {
+    (1..list.len())
+        .find(|&k| list[..k].contains(&list[k]))
+        .map(|k| list[k])
 }
 
 /// The scene is valid at every count of the list (a deposit or an analysis
@@ -146,6 +152,19 @@ fn validate_spec(spec: &StudySpec) -> Result<(), (String, String)> {
         if scan.values.is_empty() || scan.values.iter().any(|v| !v.is_finite()) {
             return fail("scan.values", "needs one or more finite values".into());
         }
+        if let Some(value) = repeated(&scan.values) {
+            return fail(
+                "scan.values",
+                format!("{value} is given twice: each value runs once"),
+            );
+        }
+        // a scanned variant's name is its cases' folder name
+        for variant in &spec.variants {
+            for &value in &scan.values {
+                check_name(&scan.variant_name(&variant.name, value))
+                    .map_err(|reason| ("scan.values".to_string(), reason))?;
+            }
+        }
     }
     for (k, variant) in spec.variants.iter().enumerate() {
         let key = format!("variants[{k}].name");
@@ -204,11 +223,17 @@ fn validate_points(spec: &StudySpec) -> Result<(), (String, String)> {
                 if list.is_empty() {
                     return fail(key, "the tolerance list is empty".into());
                 }
-                if let Some(t) = list.iter().find(|&&t| !(t > 0.0 && t < 0.1)) {
+                if list.len() < 2 {
                     return fail(
                         key,
-                        format!("a kinetics tolerance must lie in (0, 0.1) (got {t})"),
+                        "a sweep needs at least two tolerances to fit an order".into(),
                     );
+                }
+                for &t in list {
+                    check_tolerance(t).map_err(|reason| (key.to_string(), reason))?;
+                }
+                if let Some(t) = repeated(list) {
+                    return fail(key, format!("{t} is given twice: each tolerance runs once"));
                 }
             }
         }
@@ -277,7 +302,7 @@ fn validate_thresholds(spec: &StudySpec) -> Result<(), (String, String)> {
 fn read_scene(study: &Path, key: &str, file: &Path) -> Result<(Scene, PathBuf), (String, String)> {
     let scene_file = study.parent().unwrap_or(Path::new(".")).join(file);
     let fail = |reason: String| (key.to_string(), reason);
-    let scene_text = std::fs::read_to_string(&scene_file).map_err(|e| {
+    let scene_text = crate::table::read_input(&scene_file).map_err(|e| {
         fail(format!(
             "cannot read the scene file {}: {e}",
             scene_file.display()

@@ -1,14 +1,17 @@
-//! The scene parser never panics: mutated shipped scenes (numbers replaced
-//! by extreme values, lines dropped or repeated, random bytes, deep
-//! nesting) are parsed, and every few that parse are laid out and run for a
-//! few steps, which must end in a result or an error, never a panic.
+//! The scene, mechanism and study parsers never panic: mutated shipped
+//! files (numbers replaced by extreme values, lines dropped or repeated,
+//! random bytes, deep nesting) are parsed, and every few scenes and
+//! mechanisms that parse are laid out and run for a few steps, which must
+//! end in a result or an error, never a panic.
 
+use blastsph::effects::kinetics::mechanism::Mechanism;
 use blastsph::init;
 use blastsph::scene::Scene;
 use blastsph::simulation;
+use blastsph::study::Study;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Values that break careless code: zero, signs, overflow, NaN, infinities.
 const EXTREMES: [&str; 16] = [
@@ -143,18 +146,11 @@ fn lay_out_and_step(scene: &Scene, file: &Path) {
     let _ = simulation::with_threads(Some(1), || simulation::run(&scene, &mut |_, _| {}));
 }
 
-#[test]
-fn mutated_scenes_never_panic() {
-    let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
-    let bases: Vec<(String, std::path::PathBuf)> = ["sod.toml", "sedov.toml"]
-        .iter()
-        .map(|name| {
-            let file = studies.join(name);
-            (std::fs::read_to_string(&file).unwrap(), file)
-        })
-        .collect();
+/// Runs `check` on `cases` mutations of the texts of `bases` (text, file),
+/// with a die of 0 to 9 for the check to throw; the number it says parsed.
+fn fuzz(bases: &[(String, PathBuf)], cases: u32, check: impl Fn(&str, &Path, u8) -> bool) -> usize {
     let config = Config {
-        cases: 1000,
+        cases,
         failure_persistence: None,
         ..Config::default()
     };
@@ -170,15 +166,94 @@ fn mutated_scenes_never_panic() {
         .run(&strategy, |(base, mutations, dice)| {
             let (text, file) = &bases[base];
             let text = mutations.iter().fold(text.clone(), |t, m| apply(&t, m));
-            if let Ok(scene) = Scene::parse(&text, file) {
+            if check(&text, file, dice) {
                 parsed.set(parsed.get() + 1);
-                // one in ten of those that parse is laid out and stepped
-                if dice == 0 {
-                    lay_out_and_step(&scene, file);
-                }
             }
             Ok(())
         })
         .unwrap();
-    eprintln!("{} of 1000 mutated scenes parsed", parsed.get());
+    parsed.get()
+}
+
+/// The texts and paths of files in studies/.
+fn shipped(names: &[&str]) -> Vec<(String, PathBuf)> {
+    let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+    names
+        .iter()
+        .map(|name| {
+            let file = studies.join(name);
+            (std::fs::read_to_string(&file).unwrap(), file)
+        })
+        .collect()
+}
+
+#[test]
+fn mutated_scenes_never_panic() {
+    let parsed = fuzz(
+        &shipped(&["sod.toml", "sedov.toml"]),
+        1000,
+        |text, file, dice| {
+            let Ok(scene) = Scene::parse(text, file) else {
+                return false;
+            };
+            // one in ten of those that parse is laid out and stepped
+            if dice == 0 {
+                lay_out_and_step(&scene, file);
+            }
+            true
+        },
+    );
+    eprintln!("{parsed} of 1000 mutated scenes parsed");
+}
+
+/// Mutated mechanism files are parsed, and those that parse drive the
+/// reactor scene's kinetics for a few steps: a result or an error, never a
+/// panic.
+#[test]
+fn mutated_mechanisms_never_panic() {
+    let bases = shipped(&["mechanisms/two_step.toml", "mechanisms/jwlpp_tnt.toml"]);
+    let folder = tempfile::tempdir().unwrap();
+    let reactor = shipped(&["reactor_two_step.toml"]).remove(0).0;
+    let parsed = fuzz(&bases, 300, |text, file, dice| {
+        if Mechanism::parse(text, file).is_err() {
+            return false;
+        }
+        if dice < 3 {
+            let mechanism = folder.path().join("mechanism.toml");
+            std::fs::write(&mechanism, text).unwrap();
+            let scene = reactor.replace("mechanisms/two_step.toml", "mechanism.toml");
+            let scene_file = folder.path().join("scene.toml");
+            if let Ok(scene) = Scene::parse(&scene, &scene_file) {
+                lay_out_and_step(&scene, &scene_file);
+            }
+        }
+        true
+    });
+    eprintln!("{parsed} of 300 mutated mechanisms parsed");
+}
+
+/// Mutated study files are loaded (every variant's scene checked at every
+/// count): a study or an error naming its key, never a panic.
+#[test]
+fn mutated_studies_never_panic() {
+    let mut bases = shipped(&[
+        "sod.study.toml",
+        "reactor.study.toml",
+        "sedov_eta.study.toml",
+    ]);
+    let folder = tempfile::tempdir().unwrap();
+    // the studies name their scenes by absolute paths, so that they load from the scratch folder
+    let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+    for (text, _) in &mut bases {
+        *text = text
+            .replace("scene = \"", &format!("scene = \"{}/", studies.display()))
+            .replace("mechanisms/", &format!("{}/mechanisms/", studies.display()));
+    }
+    let file = folder.path().join("fuzzed.study.toml");
+    let parsed = fuzz(&bases, 200, |text, _, _| {
+        std::fs::write(&file, text).unwrap();
+        Study::load(&file).is_ok()
+    });
+    eprintln!("{parsed} of 200 mutated studies loaded");
+    assert!(parsed > 0, "some mutations leave a study that loads");
 }

@@ -435,7 +435,9 @@ fn bad_mechanisms_are_refused_naming_file_and_key() {
         .to_string()
         .replace(&folder.display().to_string(), "DIR");
     assert!(
-        message.starts_with("DIR/mechanisms/none.toml: cannot read the mechanism file"),
+        message.starts_with(
+            "DIR/scene.toml: key `effects.kinetics.mechanism`: cannot read the mechanism file DIR/mechanisms/none.toml"
+        ),
         "{message}"
     );
     // kinetics for a material without a mixture EOS, and a one-step law for a gas mixture
@@ -520,4 +522,20 @@ fn reactor_scenes_are_checked() {
         refusal(&walled)
     );
     blastsph::simulation::parse_scene(&text, &file).unwrap();
+}
+
+/// A wall-time limit is honoured inside a step: once it has passed, the
+/// kinetics' pass skips the particles left and the run stops after it,
+/// instead of finishing a pass that may take far longer than the limit.
+#[test]
+fn the_wall_time_limit_stops_a_run_inside_its_kinetics_pass() {
+    let mut scene = mixture_scene("two_step.toml", 75.0, 1e-14);
+    scene.time_step.max_wall_seconds = Some(1e-9);
+    let error = simulation::run(&scene, &mut |_, _| {}).unwrap_err();
+    let message = error.to_string();
+    assert!(
+        message.contains("wall_seconds")
+            && message.contains("time_step.max_wall_seconds reached inside a step"),
+        "{message}"
+    );
 }

@@ -1,11 +1,13 @@
 //! A sweep split over processes: case ids, shards run side by side on one
 //! cases folder, and `study report` merging them into the single-process
-//! sweep's results.
+//! sweep's results; a sweep killed at random moments and resumed.
 
 use crate::common;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// A small two-variant Sod study in `dir` (not long: `study report` takes
 /// its full sweep, as `study sweep` does).
@@ -191,4 +193,93 @@ fn a_bad_shard_is_refused() {
         let error = String::from_utf8_lossy(&output.stderr);
         assert!(error.contains(reason), "{shard}: {error}");
     }
+}
+
+/// Every file of the study's cases by its path in the cases folder: the
+/// snapshots' text, and each summary without what differs between runs of
+/// the same code (its seconds and memory).
+fn case_files(dir: &Path) -> BTreeMap<String, String> {
+    let cases = dir.join("reports/split/cases");
+    let mut files = BTreeMap::new();
+    for case in std::fs::read_dir(&cases).unwrap() {
+        let case = case.unwrap().path();
+        for file in std::fs::read_dir(&case).unwrap() {
+            let path = file.unwrap().path();
+            let name = path
+                .strip_prefix(&cases)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let kept = match name.ends_with("summary.json") {
+                true => {
+                    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+                    let fields = summary.as_object_mut().unwrap();
+                    fields.retain(|key, _| !key.contains("seconds") && !key.contains("memory"));
+                    summary.to_string()
+                }
+                false => text,
+            };
+            files.insert(name, kept);
+        }
+    }
+    files
+}
+
+/// A sweep killed with SIGKILL at 20 moments spread over its run (during a
+/// case, a snapshot or summary write, or the report) and resumed each time
+/// ends with the uninterrupted sweep's cases, results and golden table: no
+/// partial file is taken for a finished case.
+#[test]
+fn a_sweep_killed_twenty_times_resumes_to_the_uninterrupted_results() {
+    let reference = tempfile::tempdir().unwrap();
+    let file = write_study(reference.path());
+    let file = file.to_str().unwrap();
+    let sweep = ["sweep", file, "--no-vtk"];
+    let started = Instant::now();
+    // the golden table: the sweep's output without its progress lines
+    let table = |output: String| -> Vec<String> {
+        let lines = output.lines().filter(|line| !line.starts_with('['));
+        lines.map(String::from).collect()
+    };
+    let golden = table(succeeded(study(reference.path(), &sweep).output().unwrap()));
+    let whole = started.elapsed();
+
+    let killed = tempfile::tempdir().unwrap();
+    // moments spread over the whole sweep, in a fixed pseudo-random order
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    for _ in 0..20 {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1);
+        let share = (state >> 11) as f64 / (1u64 << 53) as f64;
+        let mut child = study(killed.path(), &sweep)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_secs_f64(share * whole.as_secs_f64()));
+        // SIGKILL: nothing of the sweep runs after it
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+    let resumed = table(succeeded(study(killed.path(), &sweep).output().unwrap()));
+    assert!(resumed.len() > 10, "{resumed:?}");
+    assert_eq!(resumed, golden, "the golden table");
+    assert_eq!(
+        results_without_times(killed.path()),
+        results_without_times(reference.path())
+    );
+    let (kept, made) = (case_files(killed.path()), case_files(reference.path()));
+    assert_eq!(
+        kept.keys().collect::<Vec<_>>(),
+        made.keys().collect::<Vec<_>>()
+    );
+    for (name, text) in &made {
+        assert!(
+            kept[name] == *text,
+            "{name} differs from the uninterrupted sweep's"
+        );
+    }
+    assert!(killed.path().join("reports/split/section.json").exists());
 }

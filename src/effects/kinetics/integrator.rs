@@ -90,8 +90,9 @@ fn explicit<S: StiffSystem>(system: &S, y: &S::State, h: f64, tolerance: f64) ->
 }
 
 /// y after `duration` from y0, to `tolerance`, and the substeps it took;
-/// `Err` with the substeps tried if a hundred substeps in a row fail (the
-/// system cannot be integrated from this state).
+/// `Err` with the substeps tried if a hundred substeps in a row fail, or
+/// the substep is too short to advance the time done in f64 (the system
+/// cannot be integrated from this state).
 pub fn integrate<S: StiffSystem>(
     system: &S,
     y0: &S::State,
@@ -119,7 +120,7 @@ pub fn integrate<S: StiffSystem>(
     let fastest = rate.as_ref().iter().fold(0.0, |m: f64, r| m.max(r.abs()));
     let mut h = (1e-2 / fastest).min(duration);
     while done < duration && !system.finished(y.as_ref(), 0.0) {
-        if failures_in_a_row == 100 {
+        if failures_in_a_row == 100 || done + h == done {
             return Err(counts);
         }
         h = h.min(duration - done);
@@ -153,8 +154,9 @@ pub fn integrate<S: StiffSystem>(
                 f64::INFINITY
             }
         };
-        // the error of backward Euler's difference grows as h²
-        let factor = 0.9 * (tolerance / error.max(1e-300)).sqrt();
+        // the error of backward Euler's difference grows as h² (an error of
+        // 0 gives the largest growth)
+        let factor = 0.9 * (tolerance / error).sqrt();
         h *= factor.clamp(0.2, 4.0);
     }
     Ok((y, counts))

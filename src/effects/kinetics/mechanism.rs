@@ -24,6 +24,7 @@
 //! per unit mass, and the temperature is T = (e − Σ Y_k e_k) / Σ Y_k c_v,k.
 
 use crate::effects::FileError;
+use crate::table::bounded;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -247,7 +248,7 @@ const RESERVED: [&str; 13] = [
 
 /// Where a scene's mechanism comes from: a file (relative to the scene's
 /// folder), read on load, or a table written in the scene.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum MechanismSource {
     /// A mechanism file, relative to the scene's folder.
@@ -256,14 +257,41 @@ pub enum MechanismSource {
     Inline(Mechanism),
 }
 
+/// A string is a file, a table a mechanism, read field by field so that an
+/// error in the table names its field (an untagged enum would only say
+/// that no variant matched).
+impl<'de> Deserialize<'de> for MechanismSource {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Source;
+        impl<'de> serde::de::Visitor<'de> for Source {
+            type Value = MechanismSource;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a mechanism file's name or a mechanism table")
+            }
+            fn visit_str<E: serde::de::Error>(self, path: &str) -> Result<Self::Value, E> {
+                Ok(MechanismSource::File(PathBuf::from(path)))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<Self::Value, A::Error> {
+                Mechanism::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(MechanismSource::Inline)
+            }
+        }
+        deserializer.deserialize_any(Source)
+    }
+}
+
 impl Mechanism {
     /// Parses and validates the text of the mechanism file at `path` (which
     /// names it in errors).
     pub fn parse(text: &str, path: &Path) -> Result<Self, FileError> {
+        // a key or reason may echo a name of any length
         let fail = |key: String, reason: String| FileError {
             file: path.to_path_buf(),
-            key,
-            reason,
+            key: bounded(&key),
+            reason: bounded(&reason),
         };
         let mechanism: Mechanism = crate::table::parse(text).map_err(|e| fail(e.key, e.reason))?;
         mechanism

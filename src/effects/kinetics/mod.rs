@@ -27,6 +27,7 @@ use super::{
 };
 use crate::materials::{Explosive, MaterialState, Materials, MixtureProperties, REACTED_FRACTION};
 use crate::particles::{Particles, CHUNK};
+use crate::table::bounded;
 use integrator::{integrate, Substeps};
 use mass_action::{MassAction, MassActionReactor};
 use mechanism::{Mechanism, MechanismSource, RateLaw};
@@ -50,6 +51,23 @@ pub struct KineticsSpec {
 
 fn default_tolerance() -> f64 {
     1e-8
+}
+
+/// The smallest tolerance f64 can honour: a mass fraction near 1 holds
+/// about 16 digits, so below this the substeps would chase round-off.
+pub const MIN_TOLERANCE: f64 = 1e-14;
+
+/// Why a kinetics tolerance cannot be used, if it cannot: it must lie in
+/// [MIN_TOLERANCE, 0.1).
+pub fn check_tolerance(tolerance: f64) -> Result<(), String> {
+    if (MIN_TOLERANCE..0.1).contains(&tolerance) {
+        Ok(())
+    } else {
+        Err(format!(
+            "a kinetics tolerance must lie in [{MIN_TOLERANCE:e}, 0.1) (got {tolerance:e}): \
+             below {MIN_TOLERANCE:e} a mass fraction's round-off exceeds it"
+        ))
+    }
 }
 
 impl KineticsSpec {
@@ -119,8 +137,13 @@ impl EffectSpec for KineticsSpec {
     fn load_files(&mut self, read: &ReadFile) -> Result<(), FileError> {
         if let MechanismSource::File(path) = &self.mechanism {
             let (path, text) = read(path).map_err(|e| FileError {
-                reason: format!("cannot read the mechanism file: {}", e.reason),
-                ..e
+                file: std::path::PathBuf::new(),
+                key: "mechanism".into(),
+                reason: format!(
+                    "cannot read the mechanism file {}: {}",
+                    e.file.display(),
+                    e.reason
+                ),
             })?;
             let mechanism = Mechanism::parse(&text, &path)?;
             self.mechanism = MechanismSource::Inline(mechanism);
@@ -134,13 +157,8 @@ impl EffectSpec for KineticsSpec {
         };
         mechanism
             .validate()
-            .map_err(|(key, reason)| (format!("mechanism.{key}"), reason))?;
-        if !(self.tolerance > 0.0 && self.tolerance < 0.1) {
-            return Err((
-                "tolerance".into(),
-                format!("must lie in (0, 0.1) (got {})", self.tolerance),
-            ));
-        }
+            .map_err(|(key, reason)| (format!("mechanism.{}", bounded(&key)), bounded(&reason)))?;
+        check_tolerance(self.tolerance).map_err(|reason| ("tolerance".to_string(), reason))?;
         let id = self.material(context)?;
         let name = context.materials.name(id);
         let one_step = mechanism.one_step().is_some();
@@ -236,6 +254,14 @@ impl Kinetics {
         let mut y = vec![0.0; self.species.len()];
         y[0] = 1.0;
         y
+    }
+
+    /// The material state (ρ, e) of a particle as it starts: all of the
+    /// mechanism's first species.
+    pub fn initial_state(&self, rho: f64, e: f64) -> MaterialState {
+        let mut y = vec![0.0; self.species.len()];
+        y[0] = 1.0;
+        self.material_state_of(&y, rho, e)
     }
 
     /// The material state (ρ, e) with composition `y`, as the EOS reads it.
@@ -337,6 +363,8 @@ impl Effect for Kinetics {
             .enumerate()
             .with_min_len(CHUNK)
             .map(|(i, (y, &rho, &e, &id))| match evaluation.elapsed(i) {
+                // past the wall-time limit the run stops after this pass
+                _ if evaluation.past_deadline() => Substeps::default(),
                 Some(duration) if id == this.material && duration > 0.0 => {
                     this.react_at(y, duration, rho, e, this.tolerance)
                 }
