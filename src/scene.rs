@@ -160,7 +160,7 @@ pub struct KernelSpec {
 impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = crate::table::read_input(path).map_err(|e| SceneError::Unreadable {
+        let text = table::read_input(path).map_err(|e| SceneError::Unreadable {
             file: path.to_path_buf(),
             reason: e.to_string(),
         })?;
@@ -185,7 +185,7 @@ impl Scene {
         let folder = file.parent().unwrap_or(Path::new(""));
         let read = |relative: &Path| {
             let path = folder.join(relative);
-            match crate::table::read_input(&path) {
+            match table::read_input(&path) {
                 Ok(text) => Ok((path, text)),
                 Err(e) => Err(FileError {
                     file: path,

@@ -159,3 +159,24 @@ fn unknown_effect() {
         ],
     );
 }
+
+/// Every scene shipped in studies/ (its folders too, the mechanisms aside)
+/// passes the load-time checks: its initial states among them.
+#[test]
+fn every_shipped_scene_loads() {
+    let mut folders = vec![common::studies()];
+    let mut loaded = 0;
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            if path.is_dir() && name != "mechanisms" {
+                folders.push(path);
+            } else if name.ends_with(".toml") && !name.ends_with(".study.toml") {
+                Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                loaded += 1;
+            }
+        }
+    }
+    assert!(loaded >= 29, "{loaded} scenes");
+}
