@@ -80,8 +80,10 @@ impl<const D: usize> Kernel<D> {
     }
 
     /// f(q) and f'(q) for q ≤ SUPPORT (every shape is exactly 0 at q = 2,
-    /// where r/h may round to when r is just inside the support).
-    #[inline]
+    /// where r/h may round to when r is just inside the support). Always
+    /// inlined: it runs for every pair, and as a call (which the grown
+    /// match of five shapes became) it costs the pair loops their registers.
+    #[inline(always)]
     fn shape_within(&self, q: f64) -> (f64, f64) {
         match self.kind {
             KernelKind::Spiky => {
@@ -224,7 +226,7 @@ pub struct KernelAt<const D: usize> {
 
 impl<const D: usize> KernelAt<D> {
     /// f(q) and f'(q) at q = r/h, zero outside the support.
-    #[inline]
+    #[inline(always)]
     fn shape(&self, r: f64) -> (f64, f64) {
         if r >= self.support {
             return (0.0, 0.0);
