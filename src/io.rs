@@ -64,6 +64,27 @@ pub enum WriteError {
     },
 }
 
+/// The temporary file `write_atomic` writes `name` through.
+fn temporary_name(name: &str) -> String {
+    format!(".{name}.{}.tmp", std::process::id())
+}
+
+/// Removes the temporary files that writers killed in the middle of
+/// `write_atomic` left in `folder` (the caller holds the folder: no other
+/// writer is at work there).
+pub fn remove_stale_temporaries(folder: &Path) {
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.ends_with(".tmp") {
+            // one that cannot be removed is left: it is never read
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let folder = path
@@ -80,7 +101,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
             path: path.to_path_buf(),
         })?
         .to_string_lossy();
-    let temporary = folder.join(format!(".{name}.{}.tmp", std::process::id()));
+    let temporary = folder.join(temporary_name(&name));
     let mut file = std::fs::File::create(&temporary).map_err(|cause| WriteError::Create {
         path: temporary.clone(),
         cause,

@@ -383,6 +383,8 @@ fn run_or_reuse(
         finished(&kept.summary, true);
         return Ok(kept);
     }
+    // the case is ours to run: what a writer killed here left half-written goes
+    crate::io::remove_stale_temporaries(&folder);
     let end = case.scene.end_time;
     let outcome = match simulation::with_threads(options.threads, || {
         simulation::run(&case.scene, &mut |time, steps| {
