@@ -196,8 +196,53 @@ impl<const D: usize> NeighborList<D> {
     ) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
         let h_i = h[i];
         self.row(i, positions, domain)
-            .filter(move |&(j, _, r)| r < SUPPORT * h_i.max(h[j]))
+            .filter(move |&(j, _, r)| interacts(r, h_i, h[j]))
     }
+
+    /// `interacting`'s neighbours of i, in the same order, gathered into
+    /// `buffer`. Without a branch per candidate: each is written at the end
+    /// of what was kept, which advances only if it interacts. About a third
+    /// of a row is its skin, in no pattern a branch predictor learns.
+    #[inline]
+    pub fn gather_interacting<'b>(
+        &self,
+        i: usize,
+        (positions, h): (&[Vector<D>], &[f64]),
+        domain: &Domain<D>,
+        buffer: &'b mut Vec<Neighbour<D>>,
+    ) -> &'b [Neighbour<D>] {
+        let candidates = &self.index[self.start[i]..self.start[i + 1]];
+        if buffer.len() < candidates.len() {
+            buffer.resize(candidates.len(), Neighbour::default());
+        }
+        let (x, h_i) = (positions[i], h[i]);
+        let mut kept = 0;
+        for &j in candidates {
+            let j = j as usize;
+            let dx = domain.separation(&x, &positions[j]);
+            let r = dx.norm();
+            buffer[kept] = Neighbour { j, dx, r };
+            kept += usize::from(interacts(r, h_i, h[j]));
+        }
+        &buffer[..kept]
+    }
+}
+
+/// Whether particles at distance r with smoothing lengths h_i and h_j interact.
+#[inline(always)]
+fn interacts(r: f64, h_i: f64, h_j: f64) -> bool {
+    r < SUPPORT * h_i.max(h_j)
+}
+
+/// A neighbour j of a particle i: x_i − x_j and r = |x_i − x_j|.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Neighbour<const D: usize> {
+    /// The neighbour's index.
+    pub j: usize,
+    /// x_i − x_j.
+    pub dx: Vector<D>,
+    /// |x_i − x_j|.
+    pub r: f64,
 }
 
 /// The rows of a block of consecutive particles, end to end: row k is

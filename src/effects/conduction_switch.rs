@@ -62,7 +62,7 @@ impl ConductionSwitch {
     /// ᾱ_ij of a pair.
     #[inline]
     pub fn pair_alpha<const D: usize>(&self, pair: &Pair<D>) -> f64 {
-        self.coefficients.pair_mean(pair.i, pair.source_j())
+        self.coefficients.pair_mean(pair.i, pair.source_j)
     }
 }
 

@@ -28,7 +28,6 @@ pub use evaluation::Evaluation;
 
 use crate::density::DensityState;
 use crate::geometry::Geometry;
-use crate::kernel::KernelAt;
 use crate::materials::{MaterialState, Materials};
 use crate::particles::Particles;
 use crate::space::Vector;
@@ -144,29 +143,18 @@ pub struct Pair<'a, const D: usize> {
     pub r: f64,
     /// r̂_ij = (x_i − x_j)/r.
     pub unit: Vector<D>,
-    /// The kernel at h_i.
-    pub kernel_i: &'a KernelAt<D>,
+    /// W(r, h_i), the kernel at h_i.
+    pub value_i: f64,
     /// w = (v_i − v_j)·r̂_ij, negative when the pair approaches.
     pub w: f64,
-    /// ∂W/∂r at h_i and at h_j.
+    /// ∂W/∂r at h_i.
     pub f_i: f64,
     /// ∂W/∂r at h_j.
     pub f_j: f64,
     /// The particles of the pass: the N real ones, then the walls' mirrors.
     pub particles: &'a Particles<D>,
-    pub(crate) mirror_sources: &'a [u32],
-}
-
-impl<const D: usize> Pair<'_, D> {
-    /// The real particle behind j: itself, or the source of a mirror.
-    #[inline]
-    pub fn source_j(&self) -> usize {
-        let n = self.particles.len() - self.mirror_sources.len();
-        match self.j.checked_sub(n) {
-            Some(k) => self.mirror_sources[k] as usize,
-            None => self.j,
-        }
-    }
+    /// The real particle behind j: j itself, or the particle a mirror copies.
+    pub source_j: usize,
 }
 
 /// A pair's terms along r̂_ij per unit m_j: dv_i/dt −= m_j push r̂ and

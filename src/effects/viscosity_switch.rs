@@ -155,7 +155,7 @@ impl ViscositySwitch {
     /// ᾱ_ij of a pair.
     #[inline]
     pub fn pair_alpha<const D: usize>(&self, pair: &Pair<D>) -> f64 {
-        self.coefficients.pair_mean(pair.i, pair.source_j())
+        self.coefficients.pair_mean(pair.i, pair.source_j)
     }
 
     /// α_i after `dt` from α, by the rule.
@@ -261,13 +261,13 @@ impl ViscositySwitch {
         let approach = 0.5 * (pair.c_i + p.c[j]) - pair.w.min(0.0);
         sum.signal = sum.signal.max(approach);
         if self.rule == Rule::CullenDehnen {
-            let divergence = self.flow[pair.source_j()].divergence;
+            let divergence = self.flow[pair.source_j].divergence;
             let sign = if divergence == 0.0 {
                 0.0
             } else {
                 divergence.signum()
             };
-            sum.sign_weight += sign * weight * pair.kernel_i.value(pair.r);
+            sum.sign_weight += sign * weight * pair.value_i;
         }
     }
 

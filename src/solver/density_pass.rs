@@ -87,32 +87,42 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .into_par_iter()
             .enumerate()
             .with_min_len(CHUNK)
-            .map(|(i, (h, rho, omega, p, c, terms, kernel_rho, outgrown))| {
-                if !evaluates(active, i) {
-                    *outgrown = 0.0;
-                    return DensityStatus::default();
-                }
-                let mut tried: f64 = 0.0;
-                let weight = |j: usize| config.density.weight(m[j]);
-                let mut sums = |h: f64| {
-                    if SUPPORT * h > list.radius(i) {
-                        tried = tried.max(h);
+            .map_init(
+                Vec::new,
+                |row, (i, (h, rho, omega, p, c, terms, kernel_rho, outgrown))| {
+                    if !evaluates(active, i) {
+                        *outgrown = 0.0;
+                        return DensityStatus::default();
                     }
-                    let weights = list
-                        .row(i, x, &config.domain)
-                        .map(|(j, _, r)| (weight(j), r));
-                    density_sums(&kernel, weight(i), weights, h)
-                };
-                // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at
-                // set-up), with the kernel's ρ
-                let summed = if line.is_some() { *kernel_rho } else { *rho };
-                let carried = if summed > 0.0 {
-                    *h * (-elapsed(i) * density_rate[i] / (D as f64 * summed)).exp()
-                } else {
-                    *h
-                };
-                let solution =
-                    match effects.solve_smoothing::<D>(weight(i), config.eta, carried, &mut sums) {
+                    let mut tried: f64 = 0.0;
+                    let weight = |j: usize| config.density.weight(m[j]);
+                    // the row's weights and distances, once for every h tried
+                    row.clear();
+                    row.extend(
+                        list.row(i, x, &config.domain)
+                            .map(|(j, _, r)| (weight(j), r)),
+                    );
+                    let row = &*row;
+                    let mut sums = |h: f64| {
+                        if SUPPORT * h > list.radius(i) {
+                            tried = tried.max(h);
+                        }
+                        density_sums(&kernel, weight(i), row.iter().copied(), h)
+                    };
+                    // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at
+                    // set-up), with the kernel's ρ
+                    let summed = if line.is_some() { *kernel_rho } else { *rho };
+                    let carried = if summed > 0.0 {
+                        *h * (-elapsed(i) * density_rate[i] / (D as f64 * summed)).exp()
+                    } else {
+                        *h
+                    };
+                    let solution = match effects.solve_smoothing::<D>(
+                        weight(i),
+                        config.eta,
+                        carried,
+                        &mut sums,
+                    ) {
                         Smoothing::Fixed => {
                             let (rho, _) = sums(*h);
                             let state = DensityState {
@@ -124,40 +134,41 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         }
                         solved => solved,
                     };
-                *outgrown = tried;
-                match solution {
-                    _ if tried > 0.0 => DensityStatus::OUTGROWN,
-                    Smoothing::Solved(state, iterations) => {
-                        // the sum y weighs by x, λ = (m / x) y, and on a
-                        // radius ρ = λ / ĝ (`curvilinear`)
-                        let measure = line.map_or(1.0, |line| line.at(x[i][0], state.h).value);
-                        (*h, *omega) = (state.h, state.omega);
-                        *kernel_rho = state.rho * (m[i] / weight(i));
-                        *rho = *kernel_rho / measure;
-                        let eos;
-                        (eos, *terms) = ForceTerms::of(
-                            config,
-                            effects,
-                            (i, material[i], m[i]),
-                            state,
-                            (*rho, e[i]),
-                        );
-                        (*p, *c) = (eos.p, eos.c);
-                        DensityStatus {
-                            iterations,
-                            // an EOS that found no state (e.g. no phase
-                            // equilibrium) stops the run here, before the
-                            // NaN spreads to the neighbours' rates
-                            no_pressure: eos.p.is_nan().then_some(i),
-                            ..DensityStatus::default()
+                    *outgrown = tried;
+                    match solution {
+                        _ if tried > 0.0 => DensityStatus::OUTGROWN,
+                        Smoothing::Solved(state, iterations) => {
+                            // the sum y weighs by x, λ = (m / x) y, and on a
+                            // radius ρ = λ / ĝ (`curvilinear`)
+                            let measure = line.map_or(1.0, |line| line.at(x[i][0], state.h).value);
+                            (*h, *omega) = (state.h, state.omega);
+                            *kernel_rho = state.rho * (m[i] / weight(i));
+                            *rho = *kernel_rho / measure;
+                            let eos;
+                            (eos, *terms) = ForceTerms::of(
+                                config,
+                                effects,
+                                (i, material[i], m[i]),
+                                state,
+                                (*rho, e[i]),
+                            );
+                            (*p, *c) = (eos.p, eos.c);
+                            DensityStatus {
+                                iterations,
+                                // an EOS that found no state (e.g. no phase
+                                // equilibrium) stops the run here, before the
+                                // NaN spreads to the neighbours' rates
+                                no_pressure: eos.p.is_nan().then_some(i),
+                                ..DensityStatus::default()
+                            }
                         }
+                        Smoothing::Unsettled | Smoothing::Fixed => DensityStatus {
+                            unsettled: Some(i),
+                            ..DensityStatus::default()
+                        },
                     }
-                    Smoothing::Unsettled | Smoothing::Fixed => DensityStatus {
-                        unsettled: Some(i),
-                        ..DensityStatus::default()
-                    },
-                }
-            })
+                },
+            )
             .reduce(DensityStatus::default, DensityStatus::merge)
     }
 

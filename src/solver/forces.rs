@@ -3,6 +3,7 @@
 
 use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
+use crate::neighbor_list::Neighbour;
 use crate::particles::CHUNK;
 use crate::space::Vector;
 use rayon::prelude::*;
@@ -38,8 +39,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .into_par_iter()
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(
-                |(i, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
+            .for_each_init(
+                Vec::new,
+                |row, (i, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
                     if !evaluates(active, i) {
                         return;
                     }
@@ -55,12 +57,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     let mut compression = 0.0;
                     let mut signal = c_i;
                     let mut wall = Vector::zero();
-                    for (j, dx, r) in list.interacting(i, &p.x, &p.h, domain) {
+                    for &Neighbour { j, dx, r } in
+                        list.gather_interacting(i, (&p.x, &p.h), domain, row)
+                    {
                         if r == 0.0 {
                             continue;
                         }
                         let unit = dx * (1.0 / r);
-                        let f_i = kernel_i.derivative(r);
+                        let (value_i, f_i) = kernel_i.value_and_derivative(r);
                         let f_j = terms[j].kernel.derivative(r);
                         let w = (v_i - p.v[j]).dot(&unit);
                         // (p/Ωρ²)_i ∇W_i + (p/Ωρ²)_j ∇W_j along the unit vector,
@@ -80,12 +84,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                             kernel_rho,
                             r,
                             unit,
-                            kernel_i: &kernel_i,
+                            value_i,
                             w,
                             f_i,
                             f_j,
                             particles: p,
-                            mirror_sources,
+                            source_j: j.checked_sub(n).map_or(j, |k| mirror_sources[k] as usize),
                         };
                         effects.pair(&pair, &mut force, sum);
                         signal = signal.max(force.signal);
