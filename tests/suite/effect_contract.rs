@@ -155,7 +155,7 @@ impl Effect for MirrorPairs {
     type PairSum = u64;
 
     fn pair<const D: usize>(&self, pair: &Pair<D>, _force: &mut PairForce, sum: &mut u64) {
-        let source = pair.source_j();
+        let source = pair.source_j;
         if source != pair.j {
             let p = pair.particles;
             assert!(source < pair.j, "mirror {} names particle {source}", pair.j);
