@@ -109,14 +109,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         }
                         density_sums(&kernel, weight(i), row.iter().copied(), h)
                     };
-                    // h ∝ ρ^(-1/D): dh/dt = −h (dρ/dt) / (D ρ) (no ρ yet at
-                    // set-up), with the kernel's ρ
                     let summed = if line.is_some() { *kernel_rho } else { *rho };
-                    let carried = if summed > 0.0 {
-                        *h * (-elapsed(i) * density_rate[i] / (D as f64 * summed)).exp()
-                    } else {
-                        *h
-                    };
+                    let carried = carried_h::<D>(*h, summed, elapsed(i) * density_rate[i]);
                     let solution = match effects.solve_smoothing::<D>(
                         weight(i),
                         config.eta,
@@ -283,6 +277,17 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.neighbors
             .as_mut()
             .is_some_and(|list| list.update(x, domain, |i| SUPPORT * H_GROWTH * h[i]))
+    }
+}
+
+/// The h a particle's solve starts from: its last, carried over a change
+/// `drho` of its kernel's density `rho` (none yet at set-up), as
+/// h ∝ ρ^(-1/D) gives dh/dt = −h (dρ/dt) / (D ρ).
+fn carried_h<const D: usize>(h: f64, rho: f64, drho: f64) -> f64 {
+    if rho > 0.0 {
+        h * (-drho / (D as f64 * rho)).exp()
+    } else {
+        h
     }
 }
 
