@@ -75,8 +75,8 @@ impl ConductionSwitch {
         self.laplacian = vec![0.0; particles.len()];
     }
 
-    /// Advances the evaluated particles' α_u over the time since their last
-    /// force pass, with the ∇²u it measured.
+    /// Advances every particle's α_u to the evaluation's time, with the ∇²u
+    /// its latest force pass measured.
     pub fn before_density<const D: usize>(
         &mut self,
         evaluation: &Evaluation,

@@ -50,13 +50,17 @@ pub fn relax(alpha: f64, dt: f64, decay_rate: f64, source: f64, bounds: Bounds) 
     (balance + (alpha - balance) * (-rate * dt).exp()).clamp(bounds.min, bounds.max)
 }
 
-/// The coefficients: each evaluation first advances those of the particles
-/// it evaluates over the time since their previous one, with what the
-/// previous force pass measured.
+/// The coefficients: each evaluation first advances every particle's over
+/// the time since it was last advanced, with what the particle's latest
+/// force pass measured. With individual steps the particles not evaluated
+/// advance too, so that a pair's ᾱ_ij reads each side's coefficient now,
+/// not at its last evaluation.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Coefficients {
     /// α_i of each particle, in the particles' order.
     pub alpha: Vec<f64>,
+    /// The time α_i was last advanced to (none before the first evaluation).
+    advanced_to: Option<f64>,
 }
 
 impl Coefficients {
@@ -64,25 +68,26 @@ impl Coefficients {
     pub fn new(n: usize, bounds: Bounds) -> Self {
         Self {
             alpha: vec![bounds.min; n],
+            advanced_to: None,
         }
     }
 
-    /// Sets α_i to `update(i, α_i, elapsed)` for each particle the
-    /// evaluation evaluates after an earlier one, in parallel.
+    /// Sets every α_i to `update(i, α_i, elapsed)`, in parallel, `elapsed`
+    /// the time since the previous evaluation (none at the first).
     pub fn update(
         &mut self,
         evaluation: &Evaluation,
         update: impl Fn(usize, f64, f64) -> f64 + Sync,
     ) {
-        self.alpha
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(i, alpha)| {
-                if let Some(elapsed) = evaluation.elapsed(i) {
-                    *alpha = update(i, *alpha, elapsed);
-                }
-            });
+        if let Some(previous) = self.advanced_to {
+            let elapsed = evaluation.t - previous;
+            self.alpha
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(CHUNK)
+                .for_each(|(i, alpha)| *alpha = update(i, *alpha, elapsed));
+        }
+        self.advanced_to = Some(evaluation.t);
     }
 
     /// ½ (α_i + α_j) of a pair (j the real particle behind a mirror).
@@ -120,13 +125,16 @@ mod tests {
     }
 
     #[test]
-    fn only_the_evaluated_particles_advance_each_over_its_own_time() {
+    fn every_particle_advances_from_the_previous_evaluation_evaluated_or_not() {
         let mut coefficients = Coefficients::new(3, BOUNDS);
         let add_elapsed = |_: usize, alpha: f64, elapsed: f64| alpha + elapsed;
         coefficients.update(&Evaluation::all(0.0, None), add_elapsed);
         assert_eq!(coefficients.alpha, vec![0.1; 3]);
-        let evaluation = Evaluation::each(1.0, &[true, false, true], &[0.5, 0.0, 0.75]);
+        let evaluation = Evaluation::each(0.5, &[true, false, true], &[0.0, 0.0, 0.0]);
         coefficients.update(&evaluation, add_elapsed);
-        assert_eq!(coefficients.alpha, vec![0.6, 0.1, 0.35]);
+        assert_eq!(coefficients.alpha, vec![0.6; 3]);
+        let evaluation = Evaluation::each(0.75, &[false, true, false], &[0.5, 0.0, 0.5]);
+        coefficients.update(&evaluation, add_elapsed);
+        assert_eq!(coefficients.alpha, vec![0.85; 3]);
     }
 }

@@ -219,8 +219,9 @@ impl ViscositySwitch {
         self.interval_before = vec![None; n];
     }
 
-    /// Advances the evaluated particles' α over the time since their last
-    /// force pass, with what it measured.
+    /// Advances every particle's α to the evaluation's time, with what its
+    /// latest force pass measured, and keeps the evaluated particles' flow
+    /// for the rate of change of ∇·v.
     pub fn before_density<const D: usize>(
         &mut self,
         evaluation: &Evaluation,

@@ -9,12 +9,21 @@
 //! No particle's step is more than 2^`LEVEL_GAP` = 2 times a neighbour's
 //! (Saitoh & Makino 2009, ApJ 697, L99): a step is chosen no longer than
 //! that, and a particle on a long step whose neighbour has just taken a far
-//! shorter one is woken, its step cut to end at the next point of the
-//! shorter bin, so that a shock reaching cold gas finds it ready. The kick
-//! of a cut step is corrected to the step's new length (Durier & Dalla
-//! Vecchia 2012, MNRAS 419, 465), so that each particle's kicks add up to
-//! the time it stepped: without that a woken particle gains or loses the
-//! energy of the kick it no longer gets.
+//! shorter one is woken, so that a shock reaching cold gas finds it ready.
+//! A woken particle restarts on the last point of the shorter bin at or
+//! before now, as SWIFT's and Phantom's limiters do, and its kick is
+//! corrected to the new step (Durier & Dalla Vecchia 2012, MNRAS 419, 465),
+//! so that each particle's kicks add up to the time it stepped: without
+//! that a woken particle gains or loses the energy of the kick it no
+//! longer gets.
+//!
+//! Every particle starts on the shortest step, and a step at most doubles
+//! the particle's previous one (Phantom starts on the finest bin and
+//! coarsens a bin at a time): a blast's first steps, where most of its
+//! energy error is made, are then synchronous. With the switches'
+//! coefficients advanced for every particle at every evaluation
+//! (`effects::switch`), this took the 2D Sedov blast's energy error at
+//! 8000 particles from 7.9e-3 to 1.5e-3 (global step 6.4e-4).
 //!
 //! Time is counted in ticks of the interval, 2^`DEPTH` of them: a step of
 //! level L lasts 2^(DEPTH − L) ticks and starts on a multiple of that, so
@@ -38,9 +47,9 @@ const TICKS: u64 = 1 << DEPTH;
 
 /// A particle's level is at least its neighbours' less this: its step is
 /// at most 2^LEVEL_GAP times theirs. Measured on the 2D Sedov blast at 8000
-/// particles: a factor 2 gives L1(ρ) 0.153 and an energy error 7.9e-3 for
-/// 1.90 s, a factor 4 gives 0.164 and 1.2e-2 for 1.94 s (a global step:
-/// 0.139, 6.4e-4, 3.40 s).
+/// particles, before the start on the shortest step: a factor 2 gave L1(ρ)
+/// 0.153 and an energy error 7.9e-3 for 1.90 s, a factor 4 gave 0.164 and
+/// 1.2e-2 for 1.94 s (a global step: 0.139, 6.4e-4, 3.40 s).
 const LEVEL_GAP: u8 = 1;
 
 /// An interval toward an unbounded stop (a benchmark's) spans at most this
@@ -68,6 +77,9 @@ pub(super) struct TimeBins {
     h_evaluated: Vec<f64>,
     /// The least level each particle's neighbours allow it (wake-ups).
     required: Vec<AtomicU8>,
+    /// Each particle's latest step length, which its next step may at
+    /// most double (kept from one interval to the next).
+    previous: Vec<f64>,
 }
 
 impl TimeBins {
@@ -91,6 +103,15 @@ impl TimeBins {
     fn level_for(&self, allowed: f64) -> Option<u8> {
         (0..=DEPTH as u8).find(|&level| self.span / (1u64 << level) as f64 <= allowed)
     }
+}
+
+/// A woken particle's new step: it restarts on the last tick of its new
+/// level at or before now (as SWIFT's and Phantom's limiters do), so the
+/// rates evaluated at its end cover half of the new step only.
+struct Restart {
+    begin: u64,
+    end: u64,
+    level: u8,
 }
 
 /// The number of ticks of a step of `level`.
@@ -119,6 +140,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .reduce(|| f64::INFINITY, f64::min);
         let remaining = t_stop - self.time;
         let bins = self.bins.get_or_insert_with(TimeBins::default);
+        // every particle starts on the shortest step (Phantom's start-up)
+        if bins.previous.len() != n {
+            bins.previous = vec![0.5 * shortest; n];
+        }
         bins.span = remaining.min(UNBOUNDED_SPAN * shortest);
         bins.start = self.time;
         bins.stop = if bins.span == remaining {
@@ -171,7 +196,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 if !bins.active[i] {
                     return Ok(bins.level[i]);
                 }
-                let allowed = self.allowed_step(i);
+                let allowed = self.allowed_step(i).min(2.0 * bins.previous[i]);
                 let own = bins.level_for(allowed).ok_or(allowed)?;
                 let neighbours = list
                     .interacting(i, &p.x, &p.h, domain)
@@ -201,6 +226,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         for (i, &level) in levels.iter().enumerate() {
             if bins.active[i] {
                 (bins.begin[i], bins.end[i], bins.level[i]) = (now, now + ticks(level), level);
+                bins.previous[i] = bins.step_of(i).0;
             }
         }
         self.book_source_kicks(|solver, i| {
@@ -348,7 +374,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 }
             });
         let (now, t_now) = (bins.now, self.time);
-        let cut: Vec<Option<(u64, u8)>> = (0..p.len())
+        let cut: Vec<Option<Restart>> = (0..p.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(|j| {
@@ -357,18 +383,25 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     return None;
                 }
                 let step = ticks(required);
-                let end = (now / step + 1) * step;
-                (end < bins.end[j]).then_some((end, required))
+                let begin = now / step * step;
+                (begin + step < bins.end[j]).then_some(Restart {
+                    begin,
+                    end: begin + step,
+                    level: required,
+                })
             })
             .collect();
-        // the correction is a kick of its own length
-        let correction = |bins: &TimeBins, j: usize, end: u64| {
+        // The old rates carry the particle to the new step's start and
+        // over its first half; the correction is a kick of its own length.
+        let correction = |bins: &TimeBins, j: usize, restart: &Restart| {
             let (length, _) = bins.step_of(j);
-            0.5 * (bins.time_at(end) - bins.time_at(bins.begin[j]) - length)
+            let (old_begin, begin) = (bins.time_at(bins.begin[j]), bins.time_at(restart.begin));
+            let new_length = bins.time_at(restart.end) - begin;
+            (begin - old_begin) + 0.5 * (new_length - length)
         };
         self.book_source_kicks(|solver, j| {
-            let ((end, _), bins) = (cut[j]?, solver.bins.as_ref()?);
-            let length = correction(bins, j, end);
+            let (restart, bins) = (cut[j].as_ref()?, solver.bins.as_ref()?);
+            let length = correction(bins, j, restart);
             let before = solver.v_half[j];
             Some(Kick {
                 length,
@@ -390,9 +423,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .enumerate()
             .with_min_len(CHUNK)
             .for_each(|(j, (x, a, dedt, v_half, e_half, cut))| {
-                if let Some((end, _)) = cut {
+                if let Some(restart) = cut {
                     let begin = bins.time_at(bins.begin[j]);
-                    let correction = correction(bins, j, *end);
+                    let correction = correction(bins, j, restart);
                     let kick = *a * correction;
                     *v_half += kick;
                     *e_half += *dedt * correction;
@@ -402,8 +435,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 }
             });
         for (j, cut) in cut.into_iter().enumerate() {
-            if let Some((end, level)) = cut {
-                (bins.end[j], bins.level[j]) = (end, level);
+            if let Some(Restart { begin, end, level }) = cut {
+                (bins.begin[j], bins.end[j], bins.level[j]) = (begin, end, level);
+                bins.previous[j] = bins.step_of(j).0;
             }
         }
     }

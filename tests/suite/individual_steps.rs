@@ -24,7 +24,7 @@ fn individual_steps_follow_the_global_step_run_for_fewer_particle_steps() {
     let individual = run(StepMode::Individual);
     assert_eq!(individual.time, 0.1, "the last step lands on the end time");
     assert_eq!(global.particle_steps, 2000 * global.steps);
-    // measured: 0.30 of the global run's particle steps (86 385 of 288 000)
+    // measured: 0.36 of the global run's particle steps (102 848 of 288 000)
     assert!(
         2 * individual.particle_steps < global.particle_steps,
         "{} particle steps individually, {} globally",
@@ -32,19 +32,20 @@ fn individual_steps_follow_the_global_step_run_for_fewer_particle_steps() {
         global.particle_steps
     );
     let figure = |summary: &Summary, name: &str| summary.figures[name];
-    // measured: the shock at 1.048 of the exact radius (global 1.047)
+    // measured: the shock at 1.046 of the exact radius (global 1.047)
     assert!(
         (figure(&individual, "shock_radius_ratio") - 1.0).abs() < 0.05,
         "{:?}",
         individual.figures
     );
-    // measured: L1(ρ) 0.296 against 0.281, the energy error 7.0e-3 against
-    // 6.5e-4: a pair whose particles step at different times does not
-    // exchange exactly opposite kicks
+    // measured: L1(ρ) 0.2804 against 0.2810, the energy error 1.8e-4
+    // against 6.5e-4 (issue 25's goals: within 2 %, at most 2e-4); before
+    // the switches advanced every particle's coefficient and the steps
+    // started on the shortest level, 0.296 and 7.0e-3
     let (l1, l1_global) = (individual.l1.unwrap().rho, global.l1.unwrap().rho);
-    assert!(l1 < 1.1 * l1_global, "L1(rho) {l1} against {l1_global}");
+    assert!(l1 < 1.02 * l1_global, "L1(rho) {l1} against {l1_global}");
     assert!(
-        individual.energy_error < 1e-2,
+        individual.energy_error < 2e-4,
         "energy error {:e}",
         individual.energy_error
     );
