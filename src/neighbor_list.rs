@@ -185,7 +185,9 @@ impl<const D: usize> NeighborList<D> {
     }
 
     /// The particles j of i's row that interact with it, r < 2 max(h_i, h_j),
-    /// with x_i − x_j and r, for smoothing lengths `h`.
+    /// with x_i − x_j and r, for smoothing lengths `h`. Only those among
+    /// `positions`: a mirror beyond them (read after its evaluation) is left
+    /// out, and its source stands for it, being no farther from i.
     #[inline]
     pub fn interacting<'a>(
         &'a self,
@@ -194,8 +196,15 @@ impl<const D: usize> NeighborList<D> {
         h: &'a [f64],
         domain: &'a Domain<D>,
     ) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
-        let h_i = h[i];
-        self.row(i, positions, domain)
+        let (x, h_i) = (positions[i], h[i]);
+        self.index[self.start[i]..self.start[i + 1]]
+            .iter()
+            .map(|&j| j as usize)
+            .filter(move |&j| j < positions.len())
+            .map(move |j| {
+                let dx = domain.separation(&x, &positions[j]);
+                (j, dx, dx.norm())
+            })
             .filter(move |&(j, _, r)| interacts(r, h_i, h[j]))
     }
 

@@ -7,7 +7,7 @@ use crate::effects::{Context, EffectSpec, EffectsSpec, FileError};
 use crate::geometry::Geometry;
 use crate::kernel::KernelKind;
 use crate::materials::{Explosive, MaterialSpec, MaterialState, Materials};
-use crate::solver::{StepMode, TimeStepControl};
+use crate::solver::TimeStepControl;
 use crate::table::{self, bounded, TableError};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -353,16 +353,6 @@ impl Scene {
         }
         let materials = Materials::new(&self.materials)?;
         self.time_step.validate().map_err(within("time_step"))?;
-        if self.time_step.mode == StepMode::Individual
-            && self.domain.boundary.contains(&Boundary::Wall)
-        {
-            return fail(
-                "time_step.mode",
-                "individual steps need periodic or open boundaries: a wall's mirrors \
-                 are made for every particle at once"
-                    .into(),
-            );
-        }
         let context = Context {
             dim: self.dim,
             geometry: self.geometry,
@@ -408,8 +398,7 @@ impl Scene {
     }
 
     /// A cylinder's or a sphere's radius: 1D, from r = 0 (the centre, a
-    /// mirror) to an outer end that is open or a wall, with one step for
-    /// all particles (the centre's mirrors are made for all at once).
+    /// mirror) to an outer end that is open or a wall.
     fn validate_geometry(&self) -> Result<(), (String, String)> {
         if !self.geometry.is_curvilinear() {
             return Ok(());
@@ -446,14 +435,6 @@ impl Scene {
             return fail(
                 "particles.arrangement",
                 "a radius is laid out as a lattice: its shells are evenly spaced".into(),
-            );
-        }
-        if self.time_step.mode == StepMode::Individual {
-            return fail(
-                "time_step.mode",
-                "individual steps need planar geometry: the centre's mirrors are made for \
-                 every particle at once"
-                    .into(),
             );
         }
         Ok(())

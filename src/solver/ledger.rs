@@ -74,6 +74,32 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         push
     }
 
+    /// Books the walls' push in the kicks `length(solver, i)` gives (`None`:
+    /// particle i is not kicked), particle by particle in index order: on
+    /// individual steps each particle is kicked with its own push over its
+    /// own step.
+    pub(super) fn book_wall_kicks(&mut self, length: impl Fn(&Self, usize) -> Option<f64>) {
+        let p = &self.particles;
+        let centre = self.config.domain.centre();
+        let (mut impulse, mut angular_impulse) = (Vector::zero(), [0.0; 3]);
+        for (i, &acceleration) in self.wall_acceleration.iter().enumerate() {
+            if acceleration == Vector::zero() {
+                continue;
+            }
+            if let Some(length) = length(self, i) {
+                let force = acceleration * p.m[i];
+                impulse += force * length;
+                accumulate(
+                    &mut angular_impulse,
+                    (p.x[i] - centre).cross(&force),
+                    length,
+                );
+            }
+        }
+        self.ledger.wall_impulse += impulse;
+        accumulate(&mut self.ledger.wall_angular_impulse, angular_impulse, 1.0);
+    }
+
     /// Lowers the ledger's minima to the particles' current ρ and e.
     pub(super) fn record_extremes(&mut self) {
         let p = &self.particles;

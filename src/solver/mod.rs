@@ -506,8 +506,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 *e_half = *e + *dedt * (0.5 * dt);
                 *x += *v_half * dt;
                 domain.confine(x, v_half);
-                if centre && x[0] < 0.0 {
-                    (x[0], v_half[0]) = (-x[0], -v_half[0]);
+                if centre {
+                    reflect_at_centre(x, v_half);
                 }
                 // predicted state at the end of the step, for the rates
                 *v = *v_half + *a * (0.5 * dt);
@@ -672,6 +672,14 @@ fn close_steps<const D: usize>(
             None => 0,
         })
         .sum()
+}
+
+/// A particle that drifted across a radius's centre comes back reflected,
+/// as from a wall.
+fn reflect_at_centre<const D: usize>(x: &mut Vector<D>, v: &mut Vector<D>) {
+    if x[0] < 0.0 {
+        (x[0], v[0]) = (-x[0], -v[0]);
+    }
 }
 
 /// Whether the evaluation under way evaluates particle i: every particle

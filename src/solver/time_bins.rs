@@ -32,7 +32,7 @@
 //! the steps do not depend on the thread count.
 
 use super::sources::Kick;
-use super::{close_steps, Breakdown, ForceTerms, Solver};
+use super::{close_steps, reflect_at_centre, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
 use crate::effects::{Effect, Fault};
 use crate::particles::CHUNK;
@@ -71,9 +71,10 @@ pub(super) struct TimeBins {
     level: Vec<u8>,
     /// Whether the evaluation under way evaluates the particle.
     pub(super) active: Vec<bool>,
-    /// Each particle's latest evaluation: its time, and ρ and h there.
+    /// Each particle's latest evaluation: its time, and there the density
+    /// its kernel sum gave (ρ; on a radius the line density λ) and h.
     pub(super) evaluated_at: Vec<f64>,
-    rho_evaluated: Vec<f64>,
+    kernel_rho_evaluated: Vec<f64>,
     h_evaluated: Vec<f64>,
     /// The least level each particle's neighbours allow it (wake-ups).
     required: Vec<AtomicU8>,
@@ -158,7 +159,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         bins.active = vec![true; n];
         bins.required = (0..n).map(|_| AtomicU8::new(0)).collect();
         bins.evaluated_at = vec![self.time; n];
-        bins.rho_evaluated = self.particles.rho.clone();
+        bins.kernel_rho_evaluated = self.kernel_rho[..n].to_vec();
         bins.h_evaluated = self.particles.h.clone();
         self.v_half.resize(n, Vector::zero());
         self.e_half.resize(n, 0.0);
@@ -229,7 +230,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 bins.previous[i] = bins.step_of(i).0;
             }
         }
-        self.book_source_kicks(|solver, i| {
+        self.book_kicks(|solver, i| {
             let (bins, p) = (solver.bins.as_ref()?, &solver.particles);
             let half = 0.5 * bins.step_of(i).0;
             bins.active[i].then(|| Kick {
@@ -279,7 +280,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .for_each(|(&end, active)| *active = end == next);
         let (t_now, t_next) = (self.time, bins.time_at(next));
         let bins = &*bins;
-        let domain = self.config.domain;
+        let (domain, centre) = (self.config.domain, self.line.is_some());
         let p = &mut self.particles;
         (
             &mut p.x,
@@ -297,6 +298,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 let (_, middle) = bins.step_of(i);
                 *x += *v_half * (t_next - t_now);
                 domain.confine(x, v_half);
+                if centre {
+                    reflect_at_centre(x, v_half);
+                }
                 *v = *v_half + *a * (t_next - middle);
                 *e = *e_half + *dedt * (t_next - middle);
             });
@@ -309,21 +313,20 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let evaluated = close_steps(&mut self.particles, &self.v_half, &self.e_half, |i| {
             bins.active[i].then(|| bins.step_of(i).0)
         });
-        let p = &self.particles;
         let TimeBins {
             active,
             evaluated_at,
-            rho_evaluated,
+            kernel_rho_evaluated,
             h_evaluated,
             ..
         } = bins;
         (
             &**active,
             evaluated_at,
-            rho_evaluated,
+            kernel_rho_evaluated,
             h_evaluated,
-            &p.rho,
-            &p.h,
+            &self.kernel_rho[..],
+            &self.particles.h,
         )
             .into_par_iter()
             .with_min_len(CHUNK)
@@ -332,7 +335,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 (*evaluated_at, *rho_evaluated, *h_evaluated) = (t_next, *rho, *h);
             });
         bins.now = next;
-        self.book_source_kicks(|solver, i| {
+        self.book_kicks(|solver, i| {
             let bins = solver.bins.as_ref()?;
             bins.active[i].then(|| Kick {
                 length: 0.5 * bins.step_of(i).0,
@@ -362,7 +365,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let bins = self.bins.as_mut().expect("individual steps have bins");
         let list = self.neighbors.as_ref().expect("built at the evaluation");
         let p = &self.particles;
-        let domain = self.config.domain;
+        let (domain, centre) = (self.config.domain, self.line.is_some());
         (0..p.len())
             .into_par_iter()
             .with_min_len(CHUNK)
@@ -399,7 +402,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             let new_length = bins.time_at(restart.end) - begin;
             (begin - old_begin) + 0.5 * (new_length - length)
         };
-        self.book_source_kicks(|solver, j| {
+        self.book_kicks(|solver, j| {
             let (restart, bins) = (cut[j].as_ref()?, solver.bins.as_ref()?);
             let length = correction(bins, j, restart);
             let before = solver.v_half[j];
@@ -431,7 +434,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     *e_half += *dedt * correction;
                     // the drift so far, as if the corrected kick had been given
                     *x += kick * (t_now - begin);
-                    domain.confine(x, &mut Vector::zero());
+                    domain.confine(x, v_half);
+                    if centre {
+                        reflect_at_centre(x, v_half);
+                    }
                 }
             });
         for (j, cut) in cut.into_iter().enumerate() {
@@ -442,18 +448,28 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
     }
 
+    /// Books what the kicks `kick` gives add: the sources' share, and the
+    /// walls' push particle by particle.
+    fn book_kicks(&mut self, kick: impl Fn(&Self, usize) -> Option<Kick<D>>) {
+        self.book_wall_kicks(|solver, i| kick(solver, i).map(|kick| kick.length));
+        self.book_source_kicks(kick);
+    }
+
     /// The state of the particles this evaluation does not evaluate,
-    /// predicted along their current step: ρ and h carried from their last
-    /// evaluation by its dρ/dt (h ∝ ρ^(-1/D)), p and c from their EOS.
+    /// predicted along their current step: the kernel's density and h
+    /// carried from their last evaluation by its rate (h ∝ ρ^(-1/D)), ρ
+    /// from it (on a radius ρ = λ / ĝ, `curvilinear`), p and c from their EOS.
     pub(super) fn predict_inactive(&mut self, t: f64) {
         let Some(bins) = &self.bins else {
             return;
         };
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
+        let line = self.line.as_ref();
         let p = &mut self.particles;
-        let (e, m, omega, material) = (&p.e, &p.m, &p.omega, &p.material);
+        let (x, e, m, omega, material) = (&p.x, &p.e, &p.m, &p.omega, &p.material);
         (
             &mut p.rho,
+            &mut self.kernel_rho[..x.len()],
             &mut p.h,
             &mut p.p,
             &mut p.c,
@@ -462,18 +478,19 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .into_par_iter()
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, (rho, h, pressure, c, terms))| {
+            .for_each(|(i, (rho, kernel_rho, h, pressure, c, terms))| {
                 if bins.active[i] {
                     return;
                 }
-                let rate = density_rate[i] / bins.rho_evaluated[i];
+                let rate = density_rate[i] / bins.kernel_rho_evaluated[i];
                 let elapsed = t - bins.evaluated_at[i];
-                *rho = bins.rho_evaluated[i] * (rate * elapsed).exp();
+                *kernel_rho = bins.kernel_rho_evaluated[i] * (rate * elapsed).exp();
                 *h = bins.h_evaluated[i] * (-rate * elapsed / D as f64).exp();
-                // the kernel sum y = (x / m) ρ on a planar line
+                *rho = line.map_or(*kernel_rho, |line| *kernel_rho / line.at(x[i][0], *h).value);
+                // the kernel sum, y = (x / m) λ on a planar line
                 let state = DensityState {
                     h: *h,
-                    rho: *rho * config.density.weight_per_mass(m[i]),
+                    rho: *kernel_rho * config.density.weight_per_mass(m[i]),
                     omega: omega[i],
                 };
                 let (eos, force_terms) =

@@ -115,7 +115,7 @@ fn output_without_timings(outcome: &RunOutcome) -> (serde_json::Value, Vec<Vec<u
 /// The solver splits each parallel pass into tasks of 256 particles at
 /// least, so a run of N particles has about N/256 of them: the scenes here
 /// have 4096 (16 tasks a pass, shared by up to 3 threads), and stop early
-/// (about 6 s for the twelve runs).
+/// (about 17 s for the fifteen runs).
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let particles = 4096;
@@ -149,7 +149,20 @@ fn results_do_not_depend_on_the_thread_count() {
     blast.end_time = 0.01;
     blast.time_step.energy_tolerance = None;
     blast.time_step.mode = StepMode::Individual;
-    for (scene, min_steps) in [(perturbed, 30), (sod, 300), (tnt, 500), (blast, 50)] {
+    // the spherical blast on individual steps: a radius whose centre is a
+    // mirror, to an outer wall
+    let mut sphere = common::scene("sedov_spherical.toml", particles);
+    sphere.end_time = 2e-5;
+    sphere.time_step.energy_tolerance = None;
+    sphere.time_step.mode = StepMode::Individual;
+    let scenes = [
+        (perturbed, 30),
+        (sod, 300),
+        (tnt, 500),
+        (blast, 50),
+        (sphere, 50),
+    ];
+    for (scene, min_steps) in scenes {
         let output = |threads| {
             let outcome = simulation::with_threads(Some(threads), || run(&scene)).unwrap();
             assert_eq!(outcome.summary.particles, particles);
