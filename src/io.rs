@@ -64,9 +64,22 @@ pub enum WriteError {
     },
 }
 
-/// The temporary file `write_atomic` writes `name` through.
+/// A temporary file's name begins and ends with these (`temporary_name`).
+const TEMPORARY_PREFIX: &str = ".";
+const TEMPORARY_SUFFIX: &str = ".tmp";
+
+/// The temporary file `write_atomic` writes `name` through: hidden, and
+/// named after the writing process.
 fn temporary_name(name: &str) -> String {
-    format!(".{name}.{}.tmp", std::process::id())
+    format!(
+        "{TEMPORARY_PREFIX}{name}.{}{TEMPORARY_SUFFIX}",
+        std::process::id()
+    )
+}
+
+/// Whether `name` is one `temporary_name` makes.
+fn is_temporary_name(name: &str) -> bool {
+    name.starts_with(TEMPORARY_PREFIX) && name.ends_with(TEMPORARY_SUFFIX)
 }
 
 /// Removes the temporary files that writers killed in the middle of
@@ -78,7 +91,7 @@ pub fn remove_stale_temporaries(folder: &Path) {
     };
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.ends_with(".tmp") {
+        if is_temporary_name(&name) {
             // one that cannot be removed is left: it is never read
             let _ = std::fs::remove_file(entry.path());
         }
@@ -126,4 +139,22 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), Writ
     })?;
     text.push('\n');
     write_atomic(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_leftovers_removed_are_exactly_the_temporary_files_a_writer_makes() {
+        assert!(is_temporary_name(&temporary_name("snapshot-00.csv")));
+        for kept in [
+            "snapshot-00.csv",
+            ".snapshot-00.csv",
+            "summary.tmp",
+            ".claim",
+        ] {
+            assert!(!is_temporary_name(kept), "{kept}");
+        }
+    }
 }

@@ -146,7 +146,10 @@ impl ZndProblem {
 }
 
 impl ZndSolution {
-    pub fn new(problem: ZndProblem) -> Result<Self, ZndError> {
+    /// Checks that `problem` has a solution, without tabulating it (a
+    /// scene's load-time check): its parameters, and a CJ speed finite in
+    /// f64, which it returns.
+    pub fn check(problem: &ZndProblem) -> Result<f64, ZndError> {
         problem.validate()?;
         let d_cj = problem.cj_speed();
         // the CJ quadratic's coefficients overflow for a q beyond f64
@@ -157,6 +160,11 @@ impl ZndSolution {
                 value: problem.q,
             });
         }
+        Ok(d_cj)
+    }
+
+    pub fn new(problem: ZndProblem) -> Result<Self, ZndError> {
+        let d_cj = Self::check(&problem)?;
         let mut solution = Self {
             problem,
             d_cj,

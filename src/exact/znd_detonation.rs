@@ -101,7 +101,7 @@ impl ExactKind for ZndSpec {
                 ),
             );
         }
-        ZndSolution::new(problem).map_err(|e| (key(""), e.to_string()))?;
+        ZndSolution::check(&problem).map_err(|e| (key(""), e.to_string()))?;
         Ok(())
     }
 

@@ -363,9 +363,11 @@ impl Effect for Kinetics {
             .enumerate()
             .with_min_len(CHUNK)
             .map(|(i, (y, &rho, &e, &id))| match evaluation.elapsed(i) {
-                // past the wall-time limit the run stops after this pass
-                _ if evaluation.past_deadline() => Substeps::default(),
-                Some(duration) if id == this.material && duration > 0.0 => {
+                // past the wall-time limit the run stops after this pass (the
+                // clock is read only where an integration would follow)
+                Some(duration)
+                    if id == this.material && duration > 0.0 && !evaluation.past_deadline() =>
+                {
                     this.react_at(y, duration, rho, e, this.tolerance)
                 }
                 _ => Substeps::default(),
