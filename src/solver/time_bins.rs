@@ -141,7 +141,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .reduce(|| f64::INFINITY, f64::min);
         let remaining = t_stop - self.time;
         let bins = self.bins.get_or_insert_with(TimeBins::default);
-        // every particle starts on the shortest step (Phantom's start-up)
+        // every particle starts on the shortest step (Phantom's start-up):
+        // before the first interval its previous step counts as half that
         if bins.previous.len() != n {
             bins.previous = vec![0.5 * shortest; n];
         }
