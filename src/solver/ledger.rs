@@ -5,6 +5,7 @@
 //! net of what the walls and the sources did.
 
 use super::Solver;
+use crate::domain::Boundary;
 use crate::effects::Effect;
 use crate::particles::CHUNK;
 use crate::space::{accumulate, Vector};
@@ -79,6 +80,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// individual steps each particle is kicked with its own push over its
     /// own step.
     pub(super) fn book_wall_kicks(&mut self, length: impl Fn(&Self, usize) -> Option<f64>) {
+        // without a wall or a radius no particle is pushed
+        if self.line.is_none() && !self.config.domain.boundary.contains(&Boundary::Wall) {
+            return;
+        }
         let p = &self.particles;
         let centre = self.config.domain.centre();
         let (mut impulse, mut angular_impulse) = (Vector::zero(), [0.0; 3]);

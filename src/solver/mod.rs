@@ -505,10 +505,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 *v_half = *v + *a * (0.5 * dt);
                 *e_half = *e + *dedt * (0.5 * dt);
                 *x += *v_half * dt;
-                domain.confine(x, v_half);
-                if centre {
-                    reflect_at_centre(x, v_half);
-                }
+                confine(&domain, centre, x, v_half);
                 // predicted state at the end of the step, for the rates
                 *v = *v_half + *a * (0.5 * dt);
                 *e = *e_half + *dedt * (0.5 * dt);
@@ -674,10 +671,12 @@ fn close_steps<const D: usize>(
         .sum()
 }
 
-/// A particle that drifted across a radius's centre comes back reflected,
-/// as from a wall.
-fn reflect_at_centre<const D: usize>(x: &mut Vector<D>, v: &mut Vector<D>) {
-    if x[0] < 0.0 {
+/// Keeps a particle that drifted to x, moving at v, in the domain: across
+/// a periodic end it wraps, across a wall or a radius's centre (`centre`)
+/// it comes back reflected.
+fn confine<const D: usize>(domain: &Domain<D>, centre: bool, x: &mut Vector<D>, v: &mut Vector<D>) {
+    domain.confine(x, v);
+    if centre && x[0] < 0.0 {
         (x[0], v[0]) = (-x[0], -v[0]);
     }
 }

@@ -32,7 +32,7 @@
 //! the steps do not depend on the thread count.
 
 use super::sources::Kick;
-use super::{close_steps, reflect_at_centre, Breakdown, ForceTerms, Solver};
+use super::{close_steps, confine, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
 use crate::effects::{Effect, Fault};
 use crate::particles::CHUNK;
@@ -298,10 +298,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .for_each(|(i, (x, v, a, e, dedt, v_half, e_half))| {
                 let (_, middle) = bins.step_of(i);
                 *x += *v_half * (t_next - t_now);
-                domain.confine(x, v_half);
-                if centre {
-                    reflect_at_centre(x, v_half);
-                }
+                confine(&domain, centre, x, v_half);
                 *v = *v_half + *a * (t_next - middle);
                 *e = *e_half + *dedt * (t_next - middle);
             });
@@ -435,10 +432,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     *e_half += *dedt * correction;
                     // the drift so far, as if the corrected kick had been given
                     *x += kick * (t_now - begin);
-                    domain.confine(x, v_half);
-                    if centre {
-                        reflect_at_centre(x, v_half);
-                    }
+                    confine(&domain, centre, x, v_half);
                 }
             });
         for (j, cut) in cut.into_iter().enumerate() {
@@ -488,7 +482,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 *kernel_rho = bins.kernel_rho_evaluated[i] * (rate * elapsed).exp();
                 *h = bins.h_evaluated[i] * (-rate * elapsed / D as f64).exp();
                 *rho = line.map_or(*kernel_rho, |line| *kernel_rho / line.at(x[i][0], *h).value);
-                // the kernel sum, y = (x / m) λ on a planar line
+                // the kernel sum y, the density it gives times weight / m
                 let state = DensityState {
                     h: *h,
                     rho: *kernel_rho * config.density.weight_per_mass(m[i]),
