@@ -46,13 +46,14 @@ pub struct Record {
 }
 
 /// The interpolated state at `position` at time `t`, or None where no
-/// particle's support covers it.
+/// particle's support covers it; `density_and_pressure(j)` gives particle
+/// j's ρ and p at t (on individual steps predicted where they are stale).
 pub fn sample<const D: usize>(
     position: &Vector<D>,
     t: f64,
     particles: &Particles<D>,
-    kernel: &Kernel<D>,
-    domain: &Domain<D>,
+    (kernel, domain): (&Kernel<D>, &Domain<D>),
+    density_and_pressure: impl Fn(usize) -> (f64, f64),
 ) -> Option<Sample> {
     let (mut weight, mut rho, mut p) = (0.0, 0.0, 0.0);
     let mut v = Vector::<D>::default();
@@ -64,10 +65,11 @@ pub fn sample<const D: usize>(
         }
         let w = kernel.value(r, particles.h[j]);
         if w > 0.0 {
-            let vw = particles.m[j] / particles.rho[j] * w;
+            let (rho_j, p_j) = density_and_pressure(j);
+            let vw = particles.m[j] / rho_j * w;
             weight += vw;
-            rho += vw * particles.rho[j];
-            p += vw * particles.p[j];
+            rho += vw * rho_j;
+            p += vw * p_j;
             v += particles.v[j] * vw;
         }
     }
@@ -411,18 +413,17 @@ impl<const D: usize> Recorder<D> {
         }
     }
 
-    /// Samples every gauge at time `t`.
+    /// Samples every gauge at time `t` (`sample`).
     pub fn record(
         &mut self,
         t: f64,
         particles: &Particles<D>,
-        kernel: &Kernel<D>,
-        domain: &Domain<D>,
+        space: (&Kernel<D>, &Domain<D>),
+        density_and_pressure: impl Fn(usize) -> (f64, f64),
     ) {
         for (position, record) in self.positions.iter().zip(&mut self.records) {
-            record
-                .samples
-                .extend(sample(position, t, particles, kernel, domain));
+            let sampled = sample(position, t, particles, space, &density_and_pressure);
+            record.samples.extend(sampled);
         }
     }
 

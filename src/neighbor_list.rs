@@ -166,6 +166,12 @@ impl<const D: usize> NeighborList<D> {
         self.reach[i] - self.moved[i] - self.farthest
     }
 
+    /// Particle i's candidates: everything within its radius, and more.
+    #[inline]
+    pub fn candidates(&self, i: usize) -> &[u32] {
+        &self.index[self.start[i]..self.start[i + 1]]
+    }
+
     /// Particle i's candidates j with x_i − x_j and |x_i − x_j| at `positions`.
     #[inline]
     pub fn row<'a>(
@@ -175,13 +181,11 @@ impl<const D: usize> NeighborList<D> {
         domain: &'a Domain<D>,
     ) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
         let x = positions[i];
-        self.index[self.start[i]..self.start[i + 1]]
-            .iter()
-            .map(move |&j| {
-                let j = j as usize;
-                let dx = domain.separation(&x, &positions[j]);
-                (j, dx, dx.norm())
-            })
+        self.candidates(i).iter().map(move |&j| {
+            let j = j as usize;
+            let dx = domain.separation(&x, &positions[j]);
+            (j, dx, dx.norm())
+        })
     }
 
     /// The particles j of i's row that interact with it, r < 2 max(h_i, h_j),
@@ -197,7 +201,7 @@ impl<const D: usize> NeighborList<D> {
         domain: &'a Domain<D>,
     ) -> impl Iterator<Item = (usize, Vector<D>, f64)> + 'a {
         let (x, h_i) = (positions[i], h[i]);
-        self.index[self.start[i]..self.start[i + 1]]
+        self.candidates(i)
             .iter()
             .map(|&j| j as usize)
             .filter(move |&j| j < positions.len())
@@ -220,7 +224,7 @@ impl<const D: usize> NeighborList<D> {
         domain: &Domain<D>,
         buffer: &'b mut Vec<Neighbour<D>>,
     ) -> &'b [Neighbour<D>] {
-        let candidates = &self.index[self.start[i]..self.start[i + 1]];
+        let candidates = self.candidates(i);
         if buffer.len() < candidates.len() {
             buffer.resize(candidates.len(), Neighbour::default());
         }

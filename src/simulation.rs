@@ -268,7 +268,10 @@ fn run_in<const D: usize>(
     let mut gauges = gauges::Recorder::new(&scene.gauges);
     let sample = |gauges: &mut gauges::Recorder<D>, s: &Solver<D>| {
         let config = s.config();
-        gauges.record(s.time(), s.particles(), &config.kernel, &config.domain);
+        let space = (&config.kernel, &config.domain);
+        gauges.record(s.time(), s.particles(), space, |j| {
+            s.density_and_pressure(j)
+        });
     };
     sample(&mut gauges, &solver);
     for t in scene.snapshot_times() {

@@ -55,11 +55,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
         let line = self.line.as_ref();
         let active = self.bins.as_ref().map(|bins| &bins.active[..]);
-        // the time since each particle's latest evaluation
-        let elapsed = |i: usize| match (t, &self.bins) {
-            (None, _) => 0.0,
-            (Some(t), Some(bins)) => t - bins.evaluated_at[i],
+        // the time since the latest evaluation, over which h is carried
+        // (individual steps carried each h already: `carry_smoothing_lengths`)
+        let elapsed = match (t, &self.bins) {
             (Some(t), None) => t - self.rates_time.unwrap_or(t),
+            _ => 0.0,
         };
         let Particles {
             x,
@@ -110,7 +110,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                         density_sums(&kernel, weight(i), row.iter().copied(), h)
                     };
                     let summed = if line.is_some() { *kernel_rho } else { *rho };
-                    let carried = carried_h::<D>(*h, summed, elapsed(i) * density_rate[i]);
+                    let carried = carried_h::<D>(*h, summed, elapsed * density_rate[i]);
                     let solution = match effects.solve_smoothing::<D>(
                         weight(i),
                         config.eta,

@@ -75,11 +75,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         push
     }
 
-    /// Books the walls' push in the kicks `length(solver, i)` gives (`None`:
-    /// particle i is not kicked), particle by particle in index order: on
+    /// Books the walls' push in the kicks of `length(solver, i)` given to
+    /// the particles `kicked`, particle by particle in index order: on
     /// individual steps each particle is kicked with its own push over its
     /// own step.
-    pub(super) fn book_wall_kicks(&mut self, length: impl Fn(&Self, usize) -> Option<f64>) {
+    pub(super) fn book_wall_kicks(
+        &mut self,
+        kicked: &[usize],
+        length: impl Fn(&Self, usize) -> f64,
+    ) {
         // without a wall or a radius no particle is pushed
         if self.line.is_none() && !self.config.domain.boundary.contains(&Boundary::Wall) {
             return;
@@ -87,19 +91,18 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let p = &self.particles;
         let centre = self.config.domain.centre();
         let (mut impulse, mut angular_impulse) = (Vector::zero(), [0.0; 3]);
-        for (i, &acceleration) in self.wall_acceleration.iter().enumerate() {
+        for &i in kicked {
+            let acceleration = self.wall_acceleration[i];
             if acceleration == Vector::zero() {
                 continue;
             }
-            if let Some(length) = length(self, i) {
-                let force = acceleration * p.m[i];
-                impulse += force * length;
-                accumulate(
-                    &mut angular_impulse,
-                    (p.x[i] - centre).cross(&force),
-                    length,
-                );
-            }
+            let (force, length) = (acceleration * p.m[i], length(self, i));
+            impulse += force * length;
+            accumulate(
+                &mut angular_impulse,
+                (p.x[i] - centre).cross(&force),
+                length,
+            );
         }
         self.ledger.wall_impulse += impulse;
         accumulate(&mut self.ledger.wall_angular_impulse, angular_impulse, 1.0);

@@ -477,13 +477,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     fn step(&mut self, dt: f64) -> Result<(), Breakdown> {
         let started = Instant::now();
         let domain = self.config.domain;
-        self.book_source_kicks(|solver, i| {
+        self.book_source_kicks(0..self.particles.len(), |solver, i| {
             let p = &solver.particles;
-            Some(sources::Kick {
+            sources::Kick {
                 length: 0.5 * dt,
                 before: p.v[i],
                 after: p.v[i] + p.a[i] * (0.5 * dt),
-            })
+            }
         });
         // a radius's centre reflects, as a wall does
         let centre = self.line.is_some();
@@ -520,12 +520,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         close_steps(&mut self.particles, &self.v_half, &self.e_half, |_| {
             Some(dt)
         });
-        self.book_source_kicks(|solver, i| {
-            Some(sources::Kick {
-                length: 0.5 * dt,
-                before: solver.v_half[i],
-                after: solver.particles.v[i],
-            })
+        self.book_source_kicks(0..self.particles.len(), |solver, i| sources::Kick {
+            length: 0.5 * dt,
+            before: solver.v_half[i],
+            after: solver.particles.v[i],
         });
         self.time += dt;
         self.steps += 1;
@@ -599,7 +597,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             );
         }
         let started = Instant::now();
-        self.predict_inactive(t);
+        self.carry_smoothing_lengths(t);
         self.timings.density += started.elapsed().as_secs_f64();
 
         let n = self.particles.len();
@@ -624,6 +622,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
         let started = Instant::now();
         self.solve_densities(n, mirror_sources, Some(t))?;
+        self.predict_read(t, n, mirror_sources);
         self.particles.refresh_copies(n, mirror_sources);
         for (k, &source) in mirror_sources.iter().enumerate() {
             self.force_terms[n + k] = self.force_terms[source as usize];

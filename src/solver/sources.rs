@@ -46,28 +46,31 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
     }
 
-    /// Books what the sources added in the kicks `kick(solver, i)` gives
-    /// (`None`: particle i is not kicked): m (q + ½ (v_before + v_after)·a)
-    /// times the kick's length, the kick's exact share of the energy, and
-    /// m a times it of the momentum; summed in index order, so any thread
-    /// count agrees.
-    pub(super) fn book_source_kicks(&mut self, kick: impl Fn(&Self, usize) -> Option<Kick<D>>) {
+    /// Books what the sources added in the kicks `kick(solver, i)` gives to
+    /// the particles `kicked` (in index order): m (q + ½ (v_before +
+    /// v_after)·a) times the kick's length, the kick's exact share of the
+    /// energy, and m a times it of the momentum; summed in index order, so
+    /// any thread count agrees.
+    pub(super) fn book_source_kicks(
+        &mut self,
+        kicked: impl IntoIterator<Item = usize>,
+        kick: impl Fn(&Self, usize) -> Kick<D>,
+    ) {
         if !self.effects.has_source() {
             return;
         }
         let m = &self.particles.m;
         let (mut energy, mut impulse) = (0.0, Vector::zero());
-        for (i, source) in self.sources.iter().enumerate() {
-            if let Some(Kick {
+        for i in kicked {
+            let source = &self.sources[i];
+            let Kick {
                 length,
                 before,
                 after,
-            }) = kick(self, i)
-            {
-                let mean = (before + after) * 0.5;
-                energy += m[i] * length * (source.heating + mean.dot(&source.acceleration));
-                impulse += source.acceleration * (m[i] * length);
-            }
+            } = kick(self, i);
+            let mean = (before + after) * 0.5;
+            energy += m[i] * length * (source.heating + mean.dot(&source.acceleration));
+            impulse += source.acceleration * (m[i] * length);
         }
         self.ledger.source_energy += energy;
         self.ledger.source_impulse += impulse;

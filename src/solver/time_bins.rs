@@ -35,6 +35,7 @@ use super::sources::Kick;
 use super::{close_steps, confine, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
 use crate::effects::{Effect, Fault};
+use crate::materials::EosOutput;
 use crate::particles::CHUNK;
 use crate::space::Vector;
 use rayon::prelude::*;
@@ -69,13 +70,17 @@ pub(super) struct TimeBins {
     begin: Vec<u64>,
     end: Vec<u64>,
     level: Vec<u8>,
-    /// Whether the evaluation under way evaluates the particle.
+    /// Whether the evaluation under way evaluates the particle, and the
+    /// particles it evaluates in index order.
     pub(super) active: Vec<bool>,
+    actives: Vec<usize>,
     /// Each particle's latest evaluation: its time, and there the density
     /// its kernel sum gave (ρ; on a radius the line density λ) and h.
     pub(super) evaluated_at: Vec<f64>,
     kernel_rho_evaluated: Vec<f64>,
     h_evaluated: Vec<f64>,
+    /// When each particle's state was last predicted (`predict_read`).
+    predicted_at: Vec<f64>,
     /// The least level each particle's neighbours allow it (wake-ups).
     required: Vec<AtomicU8>,
     /// Each particle's latest step length, which its next step may at
@@ -158,6 +163,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         bins.end = vec![TICKS; n];
         bins.level = vec![0; n];
         bins.active = vec![true; n];
+        bins.actives = (0..n).collect();
+        bins.predicted_at = vec![f64::NEG_INFINITY; n];
         bins.required = (0..n).map(|_| AtomicU8::new(0)).collect();
         bins.evaluated_at = vec![self.time; n];
         bins.kernel_rho_evaluated = self.kernel_rho[..n].to_vec();
@@ -165,7 +172,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.v_half.resize(n, Vector::zero());
         self.e_half.resize(n, 0.0);
         // Neighbours' levels settle in a few passes: each lifts a particle
-        // to within LEVEL_GAP of its neighbours' levels of the pass before.
+        // to within LEVEL_GAP of its neighbours' levels of the pass before
+        // (every particle is active: `levels` is indexed by particle).
         let mut levels = self.levels_allowed(|_| 0)?;
         loop {
             let lifted = self.levels_allowed(|j| levels[j])?;
@@ -178,9 +186,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         Ok(())
     }
 
-    /// For each active particle, the level its allowed step needs, within
-    /// `LEVEL_GAP` of its neighbours' `neighbour_level`, and no lower than
-    /// a step that starts now may take.
+    /// For each active particle, in the order of `actives`, the level its
+    /// allowed step needs, within `LEVEL_GAP` of its neighbours'
+    /// `neighbour_level`, and no lower than a step that starts now may take.
     fn levels_allowed(
         &self,
         neighbour_level: impl Fn(usize) -> u8 + Sync,
@@ -191,13 +199,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let domain = &self.config.domain;
         // a step starting on tick `now` lasts at most 2^(trailing zeros) ticks
         let aligned = (DEPTH - bins.now.trailing_zeros().min(DEPTH)) as u8;
-        let levels: Vec<Result<u8, f64>> = (0..p.len())
-            .into_par_iter()
+        let levels: Vec<Result<u8, f64>> = bins
+            .actives
+            .par_iter()
             .with_min_len(CHUNK)
-            .map(|i| {
-                if !bins.active[i] {
-                    return Ok(bins.level[i]);
-                }
+            .map(|&i| {
                 let allowed = self.allowed_step(i).min(2.0 * bins.previous[i]);
                 let own = bins.level_for(allowed).ok_or(allowed)?;
                 let neighbours = list
@@ -209,11 +215,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             })
             .collect();
         match levels.iter().position(Result::is_err) {
-            Some(i) => Err(self.breakdown(
-                i,
+            Some(k) => Err(self.breakdown(
+                bins.actives[k],
                 Fault {
                     quantity: "dt",
-                    value: levels[i].unwrap_err(),
+                    value: levels[k].unwrap_err(),
                     reason: "time step below 2^-40 of the interval to the next stop",
                 },
             )),
@@ -221,24 +227,27 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
     }
 
-    /// The active particles begin steps of `levels` now: the opening half kicks.
+    /// The active particles begin steps of `levels` (in the order of
+    /// `actives`) now: the opening half kicks.
     fn open_steps(&mut self, levels: &[u8]) {
         let bins = self.bins.as_mut().expect("individual steps have bins");
         let now = bins.now;
-        for (i, &level) in levels.iter().enumerate() {
-            if bins.active[i] {
-                (bins.begin[i], bins.end[i], bins.level[i]) = (now, now + ticks(level), level);
-                bins.previous[i] = bins.step_of(i).0;
-            }
+        for (k, &level) in levels.iter().enumerate() {
+            let i = bins.actives[k];
+            (bins.begin[i], bins.end[i], bins.level[i]) = (now, now + ticks(level), level);
+            bins.previous[i] = bins.step_of(i).0;
         }
-        self.book_kicks(|solver, i| {
-            let (bins, p) = (solver.bins.as_ref()?, &solver.particles);
+        self.book_active_kicks(|solver, i| {
+            let (bins, p) = (
+                solver.bins.as_ref().expect("individual steps have bins"),
+                &solver.particles,
+            );
             let half = 0.5 * bins.step_of(i).0;
-            bins.active[i].then(|| Kick {
+            Kick {
                 length: half,
                 before: p.v[i],
                 after: p.v[i] + p.a[i] * half,
-            })
+            }
         });
         let bins = self.bins.as_ref().expect("individual steps have bins");
         let p = &mut self.particles;
@@ -260,13 +269,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     *e_half = *e + *dedt * (0.5 * dt);
                 }
             });
-        let shortest = (0..levels.len())
-            .filter(|&i| bins.active[i])
-            .map(|i| (bins.step_of(i).0, i))
-            .fold(
-                (f64::INFINITY, usize::MAX),
-                |a, b| if b.0 < a.0 { b } else { a },
-            );
+        let shortest = (bins.actives.iter()).map(|&i| (bins.step_of(i).0, i)).fold(
+            (f64::INFINITY, usize::MAX),
+            |a, b| if b.0 < a.0 { b } else { a },
+        );
         (self.dt_next, self.dt_limiting) = shortest;
     }
 
@@ -279,6 +285,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         (&bins.end, &mut bins.active)
             .into_par_iter()
             .for_each(|(&end, active)| *active = end == next);
+        bins.actives = (0..bins.end.len())
+            .into_par_iter()
+            .filter(|&i| bins.end[i] == next)
+            .collect();
         let (t_now, t_next) = (self.time, bins.time_at(next));
         let bins = &*bins;
         let (domain, centre) = (self.config.domain, self.line.is_some());
@@ -333,13 +343,16 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 (*evaluated_at, *rho_evaluated, *h_evaluated) = (t_next, *rho, *h);
             });
         bins.now = next;
-        self.book_kicks(|solver, i| {
-            let bins = solver.bins.as_ref()?;
-            bins.active[i].then(|| Kick {
-                length: 0.5 * bins.step_of(i).0,
-                before: solver.v_half[i],
-                after: solver.particles.v[i],
-            })
+        self.book_active_kicks(|solver, i| Kick {
+            length: 0.5
+                * solver
+                    .bins
+                    .as_ref()
+                    .expect("individual steps have bins")
+                    .step_of(i)
+                    .0,
+            before: solver.v_half[i],
+            after: solver.particles.v[i],
         });
         self.time = t_next;
         self.steps += 1;
@@ -364,34 +377,44 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let list = self.neighbors.as_ref().expect("built at the evaluation");
         let p = &self.particles;
         let (domain, centre) = (self.config.domain, self.line.is_some());
-        (0..p.len())
-            .into_par_iter()
+        // the inactive neighbours of active particles that need a lower level
+        let mut marked: Vec<usize> = bins
+            .actives
+            .par_iter()
             .with_min_len(CHUNK)
-            .filter(|&i| bins.active[i])
-            .for_each(|i| {
+            .flat_map_iter(|&i| {
                 let least = bins.level[i].saturating_sub(LEVEL_GAP);
-                for (j, _, _) in list.interacting(i, &p.x, &p.h, &domain) {
-                    bins.required[j].fetch_max(least, Ordering::Relaxed);
-                }
-            });
-        let (now, t_now) = (bins.now, self.time);
-        let cut: Vec<Option<Restart>> = (0..p.len())
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|j| {
-                let required = bins.required[j].swap(0, Ordering::Relaxed);
-                if bins.active[j] || required <= bins.level[j] {
-                    return None;
-                }
-                let step = ticks(required);
-                let begin = now / step * step;
-                (begin + step < bins.end[j]).then_some(Restart {
-                    begin,
-                    end: begin + step,
-                    level: required,
-                })
+                let (active, level, required) = (&bins.active, &bins.level, &bins.required);
+                list.interacting(i, &p.x, &p.h, &domain)
+                    .filter(move |&(j, _, _)| !active[j] && least > level[j])
+                    .map(move |(j, _, _)| {
+                        required[j].fetch_max(least, Ordering::Relaxed);
+                        j
+                    })
             })
             .collect();
+        marked.sort_unstable();
+        marked.dedup();
+        let now = bins.now;
+        let cut: Vec<(usize, Restart)> = marked
+            .into_iter()
+            .filter_map(|j| {
+                let required = bins.required[j].swap(0, Ordering::Relaxed);
+                let step = ticks(required);
+                let begin = now / step * step;
+                (begin + step < bins.end[j]).then_some((
+                    j,
+                    Restart {
+                        begin,
+                        end: begin + step,
+                        level: required,
+                    },
+                ))
+            })
+            .collect();
+        if cut.is_empty() {
+            return;
+        }
         // The old rates carry the particle to the new step's start and
         // over its first half; the correction is a kick of its own length.
         let correction = |bins: &TimeBins, j: usize, restart: &Restart| {
@@ -400,97 +423,179 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             let new_length = bins.time_at(restart.end) - begin;
             (begin - old_begin) + 0.5 * (new_length - length)
         };
-        self.book_kicks(|solver, j| {
-            let (restart, bins) = (cut[j].as_ref()?, solver.bins.as_ref()?);
-            let length = correction(bins, j, restart);
-            let before = solver.v_half[j];
-            Some(Kick {
+        let corrections: Vec<f64> = cut
+            .iter()
+            .map(|(j, restart)| correction(bins, *j, restart))
+            .collect();
+        let woken: Vec<usize> = cut.iter().map(|&(j, _)| j).collect();
+        self.book_kicks(&woken, |solver, j| {
+            let k = woken.binary_search(&j).expect("a woken particle");
+            let (length, before) = (corrections[k], solver.v_half[j]);
+            Kick {
                 length,
                 before,
                 after: before + solver.particles.a[j] * length,
-            })
+            }
         });
+        let t_now = self.time;
         let bins = self.bins.as_mut().expect("individual steps have bins");
         let p = &mut self.particles;
-        (
-            &mut p.x,
-            &p.a,
-            &p.dedt,
-            &mut self.v_half,
-            &mut self.e_half,
-            &cut,
-        )
-            .into_par_iter()
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(j, (x, a, dedt, v_half, e_half, cut))| {
-                if let Some(restart) = cut {
-                    let begin = bins.time_at(bins.begin[j]);
-                    let correction = correction(bins, j, restart);
-                    let kick = *a * correction;
-                    *v_half += kick;
-                    *e_half += *dedt * correction;
-                    // the drift so far, as if the corrected kick had been given
-                    *x += kick * (t_now - begin);
-                    confine(&domain, centre, x, v_half);
-                }
-            });
-        for (j, cut) in cut.into_iter().enumerate() {
-            if let Some(Restart { begin, end, level }) = cut {
-                (bins.begin[j], bins.end[j], bins.level[j]) = (begin, end, level);
-                bins.previous[j] = bins.step_of(j).0;
-            }
+        for ((j, restart), correction) in cut.into_iter().zip(corrections) {
+            let begin = bins.time_at(bins.begin[j]);
+            let kick = p.a[j] * correction;
+            self.v_half[j] += kick;
+            self.e_half[j] += p.dedt[j] * correction;
+            // the drift so far, as if the corrected kick had been given
+            p.x[j] += kick * (t_now - begin);
+            confine(&domain, centre, &mut p.x[j], &mut self.v_half[j]);
+            let Restart { begin, end, level } = restart;
+            (bins.begin[j], bins.end[j], bins.level[j]) = (begin, end, level);
+            bins.previous[j] = bins.step_of(j).0;
         }
     }
 
-    /// Books what the kicks `kick` gives add: the sources' share, and the
-    /// walls' push particle by particle.
-    fn book_kicks(&mut self, kick: impl Fn(&Self, usize) -> Option<Kick<D>>) {
-        self.book_wall_kicks(|solver, i| kick(solver, i).map(|kick| kick.length));
-        self.book_source_kicks(kick);
+    /// Books what the kicks `kick` gives to the particles `kicked` (in
+    /// index order) add: the sources' share, and the walls' push particle
+    /// by particle.
+    fn book_kicks(&mut self, kicked: &[usize], kick: impl Fn(&Self, usize) -> Kick<D>) {
+        self.book_wall_kicks(kicked, |solver, i| kick(solver, i).length);
+        self.book_source_kicks(kicked.iter().copied(), kick);
     }
 
-    /// The state of the particles this evaluation does not evaluate,
-    /// predicted along their current step: the kernel's density and h
-    /// carried from their last evaluation by its rate (h ∝ ρ^(-1/D)), ρ
-    /// from it (on a radius ρ = λ / ĝ, `curvilinear`), p and c from their EOS.
-    pub(super) fn predict_inactive(&mut self, t: f64) {
+    /// `book_kicks` for the active particles.
+    fn book_active_kicks(&mut self, kick: impl Fn(&Self, usize) -> Kick<D>) {
+        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let actives = std::mem::take(&mut bins.actives);
+        self.book_kicks(&actives, kick);
+        self.bins
+            .as_mut()
+            .expect("individual steps have bins")
+            .actives = actives;
+    }
+
+    /// Carries every particle's h from its latest evaluation to t by the
+    /// continuity equation (h ∝ ρ^(-1/D)): the neighbour list's cover and
+    /// the choice of steps read every h, and an active particle's solve
+    /// starts from it. A few flops per particle; the rest of the state is
+    /// predicted only where it is read (`predict_read`).
+    pub(super) fn carry_smoothing_lengths(&mut self, t: f64) {
         let Some(bins) = &self.bins else {
             return;
         };
-        let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
-        let line = self.line.as_ref();
-        let p = &mut self.particles;
-        let (x, e, m, omega, material) = (&p.x, &p.e, &p.m, &p.omega, &p.material);
         (
-            &mut p.rho,
-            &mut self.kernel_rho[..x.len()],
-            &mut p.h,
-            &mut p.p,
-            &mut p.c,
-            &mut self.force_terms,
+            &mut self.particles.h,
+            &bins.h_evaluated,
+            &bins.kernel_rho_evaluated,
+            &bins.evaluated_at,
+            &self.density_rate,
         )
             .into_par_iter()
-            .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, (rho, kernel_rho, h, pressure, c, terms))| {
-                if bins.active[i] {
-                    return;
-                }
-                let rate = density_rate[i] / bins.kernel_rho_evaluated[i];
-                let elapsed = t - bins.evaluated_at[i];
-                *kernel_rho = bins.kernel_rho_evaluated[i] * (rate * elapsed).exp();
-                *h = bins.h_evaluated[i] * (-rate * elapsed / D as f64).exp();
-                *rho = line.map_or(*kernel_rho, |line| *kernel_rho / line.at(x[i][0], *h).value);
-                // the kernel sum y, the density it gives times weight / m
-                let state = DensityState {
-                    h: *h,
-                    rho: *kernel_rho * config.density.weight_per_mass(m[i]),
-                    omega: omega[i],
-                };
-                let (eos, force_terms) =
-                    ForceTerms::of(config, effects, (i, material[i], m[i]), state, (*rho, e[i]));
-                (*pressure, *c, *terms) = (eos.p, eos.c, force_terms);
+            .for_each(|(h, &h_evaluated, &rho_evaluated, &evaluated_at, &rate)| {
+                let rate = rate / rho_evaluated;
+                *h = h_evaluated * (-rate * (t - evaluated_at) / D as f64).exp();
             });
     }
+
+    /// The state at t of the particles this evaluation does
+    /// not evaluate and the active ones read in the force pass (their rows'
+    /// candidates; a mirror's source for the mirror among the first `n`),
+    /// predicted along their current step (`predicted`). The others are left
+    /// as they were: a tick costs what its active particles read.
+    pub(super) fn predict_read(&mut self, t: f64, n: usize, mirror_sources: &[u32]) {
+        let Some(bins) = &mut self.bins else {
+            return;
+        };
+        let list = self.neighbors.as_ref().expect("built at the evaluation");
+        let mut read = Vec::new();
+        for &i in &bins.actives {
+            for &j in list.candidates(i) {
+                let j = match j as usize {
+                    j if j < n => j,
+                    mirror => mirror_sources[mirror - n] as usize,
+                };
+                if !bins.active[j] && bins.predicted_at[j] != t {
+                    bins.predicted_at[j] = t;
+                    read.push(j);
+                }
+            }
+        }
+        let predicted: Vec<Predicted<D>> = read
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&j| self.predicted(j, t))
+            .collect();
+        let p = &mut self.particles;
+        for (&j, state) in read.iter().zip(predicted) {
+            (
+                self.kernel_rho[j],
+                p.rho[j],
+                p.p[j],
+                p.c[j],
+                self.force_terms[j],
+            ) = (
+                state.kernel_rho,
+                state.rho,
+                state.eos.p,
+                state.eos.c,
+                state.terms,
+            );
+        }
+    }
+
+    /// Particle i's density and pressure now: as evaluated or predicted at
+    /// this time, or else predicted now.
+    pub fn density_and_pressure(&self, i: usize) -> (f64, f64) {
+        let p = &self.particles;
+        match &self.bins {
+            Some(bins) if !bins.active[i] && bins.predicted_at[i] != self.time => {
+                let state = self.predicted(i, self.time);
+                (state.rho, state.eos.p)
+            }
+            _ => (p.rho[i], p.p[i]),
+        }
+    }
+
+    /// Inactive particle i's state at t along its current step: the kernel's
+    /// density carried from its last evaluation by its rate, ρ from it (on
+    /// a radius ρ = λ / ĝ, `curvilinear`), p and c from its EOS, with h as
+    /// `carry_smoothing_lengths` carried it.
+    fn predicted(&self, i: usize, t: f64) -> Predicted<D> {
+        let bins = self.bins.as_ref().expect("individual steps have bins");
+        let p = &self.particles;
+        let rate = self.density_rate[i] / bins.kernel_rho_evaluated[i];
+        let kernel_rho = bins.kernel_rho_evaluated[i] * (rate * (t - bins.evaluated_at[i])).exp();
+        let h = p.h[i];
+        let rho = self
+            .line
+            .as_ref()
+            .map_or(kernel_rho, |line| kernel_rho / line.at(p.x[i][0], h).value);
+        // the kernel sum y, the density it gives times weight / m
+        let state = DensityState {
+            h,
+            rho: kernel_rho * self.config.density.weight_per_mass(p.m[i]),
+            omega: p.omega[i],
+        };
+        let (eos, terms) = ForceTerms::of(
+            &self.config,
+            &self.effects,
+            (i, p.material[i], p.m[i]),
+            state,
+            (rho, p.e[i]),
+        );
+        Predicted {
+            kernel_rho,
+            rho,
+            eos,
+            terms,
+        }
+    }
+}
+
+/// A particle's state predicted along its step.
+struct Predicted<const D: usize> {
+    kernel_rho: f64,
+    rho: f64,
+    eos: EosOutput,
+    terms: ForceTerms<D>,
 }

@@ -54,7 +54,10 @@ fn assert_uniform<const D: usize>(n: usize) {
     // off the lattice, and across the periodic seam
     for at in [0.37, 0.999] {
         let position = Vector::from_slice(&[at; D]);
-        let s = gauges::sample(&position, 0.5, &particles, &kernel, &domain).unwrap();
+        let s = gauges::sample(&position, 0.5, &particles, (&kernel, &domain), |j| {
+            (particles.rho[j], particles.p[j])
+        })
+        .unwrap();
         assert_eq!(s.t, 0.5);
         assert!((s.rho - 2.0).abs() < 1e-12, "{D}D rho {}", s.rho);
         assert!((s.p - 3.0).abs() < 1e-12, "{D}D p {}", s.p);
@@ -79,7 +82,12 @@ fn a_gauge_no_particle_reaches_has_no_sample() {
     };
     let kernel = Kernel::<1>::new(KernelKind::Cubic);
     let far = Vector::from_slice(&[-3.0]);
-    assert_eq!(gauges::sample(&far, 0.0, &particles, &kernel, &open), None);
+    assert_eq!(
+        gauges::sample(&far, 0.0, &particles, (&kernel, &open), |j| {
+            (particles.rho[j], particles.p[j])
+        }),
+        None
+    );
 }
 
 /// A record of p(t) = 1 + dp(t) sampled every dt up to `end`.
