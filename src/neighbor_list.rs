@@ -7,11 +7,9 @@
 use crate::domain::Domain;
 use crate::kernel::SUPPORT;
 use crate::neighbors::CellGrid;
+use crate::particles::SWEEP;
 use crate::space::Vector;
 use rayon::prelude::*;
-
-/// Particles per parallel task.
-const CHUNK: usize = 1024;
 
 /// Consecutive particles whose rows one task gathers into one buffer.
 const BLOCK: usize = 256;
@@ -145,7 +143,7 @@ impl<const D: usize> NeighborList<D> {
         let (farthest, slack) = (&mut self.moved, positions, &self.anchor, &self.reach)
             .into_par_iter()
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .map(|(i, (moved, x, x0, &reach))| {
                 *moved = domain.separation(x, x0).norm();
                 (*moved, reach - *moved - needed(i))

@@ -7,6 +7,12 @@ use crate::space::{accumulate, Vector};
 /// enough that the per-step loops of a 1D run are not all scheduling.
 pub const CHUNK: usize = 256;
 
+/// Particles per parallel task in a sweep of a few flops each (a drift, a
+/// kick, a minimum): below this, waking a second thread costs more than
+/// the sweep (at 688 particles on individual steps two threads were 1.6
+/// times slower than one with `CHUNK`).
+pub const SWEEP: usize = 4096;
+
 /// The per-particle state, one column per field in the particles' order
 /// (wall mirrors appended during a rate evaluation).
 #[derive(Clone, Debug, Default)]

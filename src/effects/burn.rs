@@ -19,7 +19,7 @@
 use super::{reacting_material, Context, Effect, EffectSpec, Evaluation};
 use crate::materials::detonation::{chapman_jouguet, CjState};
 use crate::materials::{Eos, Explosive, MaterialState};
-use crate::particles::{Particles, CHUNK};
+use crate::particles::{Particles, SWEEP};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -231,7 +231,7 @@ impl Effect for Burn {
             &p.material,
         )
             .into_par_iter()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .map(|(f, &lit, &h, &rho, &material)| {
                 let lit_here = material == explosive;
                 if lit_here {

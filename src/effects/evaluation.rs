@@ -3,6 +3,7 @@
 //! evaluation. With a global step every particle is evaluated at once; with
 //! individual steps only those whose step ends now, each after its own step.
 
+use crate::particles::CHUNK;
 use std::time::Instant;
 
 /// When and for whom the rates are evaluated.
@@ -25,6 +26,7 @@ enum Since<'a> {
     Each {
         active: &'a [bool],
         evaluated_at: &'a [f64],
+        evaluated: usize,
     },
 }
 
@@ -38,13 +40,15 @@ impl<'a> Evaluation<'a> {
         }
     }
 
-    /// The particles marked `active` at `t`, particle i evaluated before at `evaluated_at[i]`.
-    pub fn each(t: f64, active: &'a [bool], evaluated_at: &'a [f64]) -> Self {
+    /// The `evaluated` particles marked `active` at `t`, particle i
+    /// evaluated before at `evaluated_at[i]`.
+    pub fn each(t: f64, (active, evaluated): (&'a [bool], usize), evaluated_at: &'a [f64]) -> Self {
         Self {
             t,
             since: Since::Each {
                 active,
                 evaluated_at,
+                evaluated,
             },
             deadline: None,
         }
@@ -70,7 +74,17 @@ impl<'a> Evaluation<'a> {
             Since::Each {
                 active,
                 evaluated_at,
+                ..
             } => active[i].then(|| self.t - evaluated_at[i]),
+        }
+    }
+
+    /// Of `n` particles, how many a parallel task of a pass over the
+    /// evaluated ones takes: about `CHUNK` evaluated particles each.
+    pub fn particles_per_task(&self, n: usize) -> usize {
+        match self.since {
+            Since::All(_) => CHUNK,
+            Since::Each { evaluated, .. } => CHUNK * n / evaluated.max(1),
         }
     }
 }
@@ -84,7 +98,7 @@ mod tests {
         let all = Evaluation::all(0.75, Some(0.25));
         assert_eq!((all.elapsed(0), all.elapsed(7)), (Some(0.5), Some(0.5)));
         assert_eq!(Evaluation::all(0.0, None).elapsed(0), None);
-        let each = Evaluation::each(1.0, &[true, false, true], &[0.5, 0.75, 0.875]);
+        let each = Evaluation::each(1.0, (&[true, false, true], 2), &[0.5, 0.75, 0.875]);
         let elapsed: Vec<_> = (0..3).map(|i| each.elapsed(i)).collect();
         assert_eq!(elapsed, [Some(0.5), None, Some(0.125)]);
     }

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use super::Evaluation;
-use crate::particles::CHUNK;
+use crate::particles::SWEEP;
 
 /// The coefficient moves over [min, max].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,7 +84,7 @@ impl Coefficients {
             self.alpha
                 .par_iter_mut()
                 .enumerate()
-                .with_min_len(CHUNK)
+                .with_min_len(SWEEP)
                 .for_each(|(i, alpha)| *alpha = update(i, *alpha, elapsed));
         }
         self.advanced_to = Some(evaluation.t);
@@ -130,10 +130,10 @@ mod tests {
         let add_elapsed = |_: usize, alpha: f64, elapsed: f64| alpha + elapsed;
         coefficients.update(&Evaluation::all(0.0, None), add_elapsed);
         assert_eq!(coefficients.alpha, vec![0.1; 3]);
-        let evaluation = Evaluation::each(0.5, &[true, false, true], &[0.0, 0.0, 0.0]);
+        let evaluation = Evaluation::each(0.5, (&[true, false, true], 2), &[0.0, 0.0, 0.0]);
         coefficients.update(&evaluation, add_elapsed);
         assert_eq!(coefficients.alpha, vec![0.6; 3]);
-        let evaluation = Evaluation::each(0.75, &[false, true, false], &[0.5, 0.0, 0.5]);
+        let evaluation = Evaluation::each(0.75, (&[false, true, false], 1), &[0.5, 0.0, 0.5]);
         coefficients.update(&evaluation, add_elapsed);
         assert_eq!(coefficients.alpha, vec![0.85; 3]);
     }

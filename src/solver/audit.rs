@@ -4,7 +4,6 @@
 
 use super::{evaluates, Solver};
 use crate::effects::{Effect, Fault};
-use crate::particles::CHUNK;
 use rayon::prelude::*;
 
 /// A time step below this fraction of the first finite one counts as a collapse.
@@ -42,7 +41,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let active = self.bins.as_ref().map(|bins| &bins.active[..]);
         let (first_fault, (dt, limiting)) = (0..p.len())
             .into_par_iter()
-            .with_min_len(CHUNK)
+            .with_min_len(self.particles_per_task(p.len()))
             .map(|i| {
                 if !evaluates(active, i) {
                     return (usize::MAX, (f64::INFINITY, usize::MAX));

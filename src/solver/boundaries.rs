@@ -14,6 +14,9 @@ use crate::effects::{Effect, Fault};
 use crate::kernel::SUPPORT;
 use crate::space::Vector;
 
+/// Planes a domain of up to three axes has: two ends each.
+const PLANES: usize = 6;
+
 /// Which particles are mirrored across which planes. Plane bit 2k is axis
 /// k's lower end, 2k + 1 its upper end.
 #[derive(Default)]
@@ -36,8 +39,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
         let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
         self.check_periodic_reach(h_max)?;
-        if !self.mirror_plan_covers(SUPPORT * H_GROWTH * h_max) {
-            self.mirror_plan = self.plan_mirrors(self.reach(h_max));
+        let plane_h = self.plane_h();
+        if !self.mirror_plan_covers(plane_h.map(|h| SUPPORT * H_GROWTH * h)) {
+            self.mirror_plan = self.plan_mirrors(plane_h.map(|h| self.reach(h)));
             self.neighbors = None;
         }
         self.append_mirrors();
@@ -53,8 +57,28 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         [(lower, domain.lower[k]), (wall, domain.upper[k])]
     }
 
-    /// Per particle, the planes within `reach` of it, for those near any.
-    fn plan_mirrors(&self, reach: f64) -> MirrorPlan {
+    /// Per plane, the largest h of the particles whose support, grown by
+    /// `H_GROWTH`, reaches it. A particle i reads an image of j across a
+    /// plane only if d_i + d_j < 2 max(h_i, h_j) (d: their distances from
+    /// it), so the one of the larger h reaches the plane, and d_j is less
+    /// than the support of this h: mirroring within it misses no pair. In a
+    /// graded line (a charge's fine shells at the centre, coarse air at
+    /// the outer wall) each plane mirrors its own neighbourhood.
+    fn plane_h(&self) -> [f64; PLANES] {
+        let mut plane_h = [0.0_f64; PLANES];
+        for (x, &h) in self.particles.x.iter().zip(&self.particles.h) {
+            let near = self.planes_within(x, [SUPPORT * H_GROWTH * h; PLANES]);
+            for (bit, h_plane) in plane_h.iter_mut().enumerate() {
+                if near & (1 << bit) != 0 {
+                    *h_plane = h_plane.max(h);
+                }
+            }
+        }
+        plane_h
+    }
+
+    /// Per particle, the planes within their `reach` of it, for those near any.
+    fn plan_mirrors(&self, reach: [f64; PLANES]) -> MirrorPlan {
         let mut plan = MirrorPlan::default();
         for (i, x) in self.particles.x.iter().enumerate() {
             let near = self.planes_within(x, reach);
@@ -68,10 +92,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         plan
     }
 
-    /// Whether every particle is farther than `support` from each plane the
-    /// plan does not mirror it across, so that no missing mirror is within
-    /// a support of any particle.
-    fn mirror_plan_covers(&self, support: f64) -> bool {
+    /// Whether every particle is farther than the plane's `support` from
+    /// each plane the plan does not mirror it across, so that no missing
+    /// mirror is within a support of any particle.
+    fn mirror_plan_covers(&self, support: [f64; PLANES]) -> bool {
         let mut planned = self.mirror_plan.planes.iter().peekable();
         self.particles.x.iter().enumerate().all(|(i, x)| {
             let mirrored = match planned.peek() {
@@ -85,13 +109,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }) && planned.next().is_none()
     }
 
-    /// The planes (as bits) within `reach` of position x.
-    fn planes_within(&self, x: &Vector<D>, reach: f64) -> u8 {
+    /// The planes (as bits) within their `reach` of position x.
+    fn planes_within(&self, x: &Vector<D>, reach: [f64; PLANES]) -> u8 {
         let mut near = 0;
         for k in 0..D {
             for (side, (mirrors, plane)) in self.planes(k).into_iter().enumerate() {
-                if mirrors && (x[k] - plane).abs() < reach {
-                    near |= 1 << (2 * k + side);
+                let bit = 2 * k + side;
+                if mirrors && (x[k] - plane).abs() < reach[bit] {
+                    near |= 1 << bit;
                 }
             }
         }

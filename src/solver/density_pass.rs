@@ -6,7 +6,7 @@ use super::{evaluates, Breakdown, ForceTerms, Solver, H_GROWTH, MAX_REBUILDS};
 use crate::density::{density_sums, DensityState};
 use crate::effects::{Effect, Fault, Smoothing};
 use crate::kernel::SUPPORT;
-use crate::particles::{Particles, CHUNK};
+use crate::particles::Particles;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -51,6 +51,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// h each tried beyond its row (`outgrown`).
     fn density_sweep(&mut self, n: usize, t: Option<f64>) -> DensityStatus {
         let kernel = self.config.kernel;
+        let per_task = self.particles_per_task(n);
         let list = self.neighbors.as_ref().expect("built before the densities");
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
         let line = self.line.as_ref();
@@ -86,7 +87,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         )
             .into_par_iter()
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(per_task)
             .map_init(
                 Vec::new,
                 |row, (i, (h, rho, omega, p, c, terms, kernel_rho, outgrown))| {

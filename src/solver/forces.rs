@@ -4,13 +4,13 @@
 use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
 use crate::neighbor_list::Neighbour;
-use crate::particles::CHUNK;
 use crate::space::Vector;
 use rayon::prelude::*;
 
 impl<const D: usize, E: Effect> Solver<D, E> {
     /// Rates of the first `n` particles; the rest are mirrors (of `mirror_sources`).
     pub(super) fn compute_forces(&mut self, n: usize, mirror_sources: &[u32]) {
+        let per_task = self.particles_per_task(n);
         let list = self.neighbors.as_ref().expect("built with the densities");
         let (domain, effects, terms) = (&self.config.domain, &self.effects, &self.force_terms);
         let active = self.bins.as_ref().map(|bins| &bins.active[..]);
@@ -38,7 +38,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         )
             .into_par_iter()
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(per_task)
             .for_each_init(
                 Vec::new,
                 |row, (i, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {

@@ -7,7 +7,7 @@
 use super::Solver;
 use crate::domain::Boundary;
 use crate::effects::Effect;
-use crate::particles::CHUNK;
+use crate::particles::SWEEP;
 use crate::space::{accumulate, Vector};
 use rayon::prelude::*;
 
@@ -114,7 +114,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let lowest = |values: &[f64]| {
             values
                 .par_iter()
-                .with_min_len(CHUNK)
+                .with_min_len(SWEEP)
                 .copied()
                 .reduce(|| f64::INFINITY, f64::min)
         };

@@ -28,7 +28,7 @@ use crate::geometry::Geometry;
 use crate::kernel::{Kernel, KernelAt};
 use crate::materials::{EosOutput, MaterialState, Materials};
 use crate::neighbor_list::NeighborList;
-use crate::particles::{Particles, CHUNK};
+use crate::particles::{Particles, CHUNK, SWEEP};
 use crate::space::Vector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -500,7 +500,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             &mut self.e_half,
         )
             .into_par_iter()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .for_each(|(x, v, a, e, dedt, v_half, e_half)| {
                 *v_half = *v + *a * (0.5 * dt);
                 *e_half = *e + *dedt * (0.5 * dt);
@@ -584,7 +584,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     fn compute_rates(&mut self, t: f64) -> Result<(), Breakdown> {
         let started = Instant::now();
         let evaluation = match &self.bins {
-            Some(bins) => Evaluation::each(t, &bins.active, &bins.evaluated_at),
+            Some(bins) => {
+                Evaluation::each(t, (&bins.active, bins.actives.len()), &bins.evaluated_at)
+            }
             None => Evaluation::all(t, self.rates_time),
         }
         .with_deadline(self.deadline());
@@ -658,7 +660,7 @@ fn close_steps<const D: usize>(
     (&mut p.v, &p.a, &mut p.e, &p.dedt, v_half, e_half)
         .into_par_iter()
         .enumerate()
-        .with_min_len(CHUNK)
+        .with_min_len(SWEEP)
         .map(|(i, (v, a, e, dedt, v_half, e_half))| match step(i) {
             Some(dt) => {
                 *v = *v_half + *a * (0.5 * dt);
@@ -677,6 +679,18 @@ fn confine<const D: usize>(domain: &Domain<D>, centre: bool, x: &mut Vector<D>, 
     domain.confine(x, v);
     if centre && x[0] < 0.0 {
         (x[0], v[0]) = (-x[0], -v[0]);
+    }
+}
+
+impl<const D: usize, E: Effect> Solver<D, E> {
+    /// Of the first `n` particles, how many a parallel task of a pass over
+    /// the evaluated ones takes: about `CHUNK` evaluated particles each, so
+    /// that a tick of a few active particles is not split among threads.
+    fn particles_per_task(&self, n: usize) -> usize {
+        match &self.bins {
+            Some(bins) => CHUNK * n / bins.actives.len().max(1),
+            None => CHUNK,
+        }
     }
 }
 

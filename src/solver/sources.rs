@@ -6,7 +6,6 @@
 
 use super::{evaluates, Solver};
 use crate::effects::{Effect, Source};
-use crate::particles::CHUNK;
 use crate::space::Vector;
 use rayon::prelude::*;
 
@@ -27,11 +26,12 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             return;
         }
         self.sources.resize(n, Source::default());
+        let per_task = self.particles_per_task(n);
         let active = self.bins.as_ref().map(|bins| &bins.active[..]);
         let (effects, p) = (&self.effects, &mut self.particles);
         let sourced: Vec<Source<D>> = (0..n)
             .into_par_iter()
-            .with_min_len(CHUNK)
+            .with_min_len(per_task)
             .map(|i| match evaluates(active, i) {
                 true => effects.source(i, t, p),
                 false => Source::default(),

@@ -36,7 +36,7 @@ use super::{close_steps, confine, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
 use crate::effects::{Effect, Fault};
 use crate::materials::EosOutput;
-use crate::particles::CHUNK;
+use crate::particles::{CHUNK, SWEEP};
 use crate::space::Vector;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -73,7 +73,7 @@ pub(super) struct TimeBins {
     /// Whether the evaluation under way evaluates the particle, and the
     /// particles it evaluates in index order.
     pub(super) active: Vec<bool>,
-    actives: Vec<usize>,
+    pub(super) actives: Vec<usize>,
     /// Each particle's latest evaluation: its time, and there the density
     /// its kernel sum gave (ρ; on a radius the line density λ) and h.
     pub(super) evaluated_at: Vec<f64>,
@@ -261,7 +261,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         )
             .into_par_iter()
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .for_each(|(i, (v, a, e, dedt, v_half, e_half))| {
                 if bins.active[i] {
                     let (dt, _) = bins.step_of(i);
@@ -281,12 +281,15 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     fn step_active(&mut self) -> Result<(), Breakdown> {
         let started = Instant::now();
         let bins = self.bins.as_mut().expect("individual steps have bins");
-        let next = bins.end.par_iter().copied().min().expect("particles");
+        let next = bins.end.par_iter().with_min_len(SWEEP).copied().min();
+        let next = next.expect("particles");
         (&bins.end, &mut bins.active)
             .into_par_iter()
+            .with_min_len(SWEEP)
             .for_each(|(&end, active)| *active = end == next);
         bins.actives = (0..bins.end.len())
             .into_par_iter()
+            .with_min_len(SWEEP)
             .filter(|&i| bins.end[i] == next)
             .collect();
         let (t_now, t_next) = (self.time, bins.time_at(next));
@@ -304,7 +307,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         )
             .into_par_iter()
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .for_each(|(i, (x, v, a, e, dedt, v_half, e_half))| {
                 let (_, middle) = bins.step_of(i);
                 *x += *v_half * (t_next - t_now);
@@ -337,7 +340,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             &self.particles.h,
         )
             .into_par_iter()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .filter(|(active, ..)| **active)
             .for_each(|(_, evaluated_at, rho_evaluated, h_evaluated, rho, h)| {
                 (*evaluated_at, *rho_evaluated, *h_evaluated) = (t_next, *rho, *h);
@@ -490,7 +493,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             &self.density_rate,
         )
             .into_par_iter()
-            .with_min_len(CHUNK)
+            .with_min_len(SWEEP)
             .for_each(|(h, &h_evaluated, &rho_evaluated, &evaluated_at, &rate)| {
                 let rate = rate / rho_evaluated;
                 *h = h_evaluated * (-rate * (t - evaluated_at) / D as f64).exp();

@@ -26,7 +26,7 @@ use super::{
     reacting_material, Context, Effect, EffectSpec, Evaluation, Fault, FileError, ReadFile,
 };
 use crate::materials::{Explosive, MaterialState, Materials, MixtureProperties, REACTED_FRACTION};
-use crate::particles::{Particles, CHUNK};
+use crate::particles::Particles;
 use crate::table::bounded;
 use integrator::{integrate, Substeps};
 use mass_action::{MassAction, MassActionReactor};
@@ -361,7 +361,7 @@ impl Effect for Kinetics {
         )
             .into_par_iter()
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(evaluation.particles_per_task(p.len()))
             .map(|(i, (y, &rho, &e, &id))| match evaluation.elapsed(i) {
                 // past the wall-time limit the run stops after this pass (the
                 // clock is read only where an integration would follow)
