@@ -9,8 +9,10 @@
 //! V_j = m_j/ρ_j and each particle's own h (the scatter form, so that a gauge
 //! in a coarse region sees the particles that reach it). The normalisation
 //! keeps a uniform state exact, also beside an open boundary or a wall, where
-//! the sum lacks the neighbours beyond. It visits every particle, O(N) per
-//! gauge per step: less than one pair pass of the step for a few gauges.
+//! the sum lacks the neighbours beyond. It visits the particles that the
+//! solver's neighbour list says may reach the gauge (`NeighborList::
+//! reaching`, found again at each build of the list), in index order.
+//! Before the first list, and in the tests, it visits every particle.
 //!
 //! Where the scene names a TNT charge (`[kingery_bulmash]`), each gauge's
 //! peak overpressure, positive impulse, arrival time and positive duration
@@ -21,6 +23,7 @@ use crate::domain::Domain;
 use crate::exact::kingery_bulmash::FreeAirBlast;
 use crate::exact::reference::radius;
 use crate::kernel::{Kernel, SUPPORT};
+use crate::neighbor_list::NeighborList;
 use crate::particles::Particles;
 use crate::scene::{KingeryBulmash, Scene};
 use crate::space::Vector;
@@ -45,19 +48,21 @@ pub struct Record {
     pub samples: Vec<Sample>,
 }
 
-/// The interpolated state at `position` at time `t`, or None where no
-/// particle's support covers it; `density_and_pressure(j)` gives particle
-/// j's ρ and p at t (on individual steps predicted where they are stale).
+/// The interpolated state at `position` at time `t` from the particles
+/// `candidates` (in index order, every one whose support covers it among
+/// them), or None where no particle's support covers it;
+/// `density_and_pressure(j)` gives particle j's ρ and p at t (on
+/// individual steps predicted where they are stale).
 pub fn sample<const D: usize>(
-    position: &Vector<D>,
-    t: f64,
+    (position, t): (&Vector<D>, f64),
     particles: &Particles<D>,
     (kernel, domain): (&Kernel<D>, &Domain<D>),
+    candidates: impl IntoIterator<Item = usize>,
     density_and_pressure: impl Fn(usize) -> (f64, f64),
 ) -> Option<Sample> {
     let (mut weight, mut rho, mut p) = (0.0, 0.0, 0.0);
     let mut v = Vector::<D>::default();
-    for j in 0..particles.len() {
+    for j in candidates {
         let r = domain.separation(position, &particles.x[j]).norm();
         // most particles are out of reach: tested before the kernel is scaled to h
         if r >= SUPPORT * particles.h[j] {
@@ -399,6 +404,10 @@ pub fn records_csv(records: &[Record], dim: usize) -> Result<Vec<u8>, csv::Error
 pub struct Recorder<const D: usize> {
     positions: Vec<Vector<D>>,
     records: Vec<Record>,
+    /// Per gauge, the particles that may reach it, and the neighbour-list
+    /// build they were found for.
+    reaching: Vec<Vec<u32>>,
+    reaching_build: Option<u64>,
 }
 
 impl<const D: usize> Recorder<D> {
@@ -410,19 +419,50 @@ impl<const D: usize> Recorder<D> {
                 .map(|g| Vector::from_slice(&g.position))
                 .collect(),
             records: empty_records(gauges),
+            reaching: Vec::new(),
+            reaching_build: None,
         }
     }
 
-    /// Samples every gauge at time `t` (`sample`).
+    /// Samples every gauge at time `t` (`sample`), from the particles
+    /// that `list` (the solver's, and the count of its build) says may
+    /// reach it, or from all of them before there is a list.
     pub fn record(
         &mut self,
         t: f64,
         particles: &Particles<D>,
         space: (&Kernel<D>, &Domain<D>),
+        list: Option<(u64, &NeighborList<D>)>,
         density_and_pressure: impl Fn(usize) -> (f64, f64),
     ) {
-        for (position, record) in self.positions.iter().zip(&mut self.records) {
-            let sampled = sample(position, t, particles, space, &density_and_pressure);
+        let n = particles.len();
+        match list {
+            Some((build, list)) if self.reaching_build != Some(build) => {
+                let reaching = |position| list.reaching(position, space.1);
+                self.reaching = self.positions.iter().map(reaching).collect();
+                self.reaching_build = Some(build);
+            }
+            Some(_) => {}
+            None => self.reaching_build = None,
+        }
+        for (g, (position, record)) in self.positions.iter().zip(&mut self.records).enumerate() {
+            // the list's mirrors (past the n particles) are not sampled
+            let candidates: Box<dyn Iterator<Item = usize>> = match self.reaching_build {
+                Some(_) => Box::new(
+                    self.reaching[g]
+                        .iter()
+                        .map(|&j| j as usize)
+                        .filter(move |&j| j < n),
+                ),
+                None => Box::new(0..n),
+            };
+            let sampled = sample(
+                (position, t),
+                particles,
+                space,
+                candidates,
+                &density_and_pressure,
+            );
             record.samples.extend(sampled);
         }
     }

@@ -164,6 +164,17 @@ impl<const D: usize> NeighborList<D> {
         self.reach[i] - self.moved[i] - self.farthest
     }
 
+    /// The particles whose support may cover `point` (a gauge's) while the
+    /// list is kept: those whose reach covered it from where they were at
+    /// the build. Any other j is farther than reach_j − moved_j ≥ its
+    /// support, the cover that `update` keeps.
+    pub fn reaching(&self, point: &Vector<D>, domain: &Domain<D>) -> Vec<u32> {
+        (0..self.len())
+            .filter(|&j| domain.separation(point, &self.anchor[j]).norm() < self.reach[j])
+            .map(|j| j as u32)
+            .collect()
+    }
+
     /// Particle i's candidates: everything within its radius, and more.
     #[inline]
     pub fn candidates(&self, i: usize) -> &[u32] {

@@ -269,7 +269,8 @@ fn run_in<const D: usize>(
     let sample = |gauges: &mut gauges::Recorder<D>, s: &Solver<D>| {
         let config = s.config();
         let space = (&config.kernel, &config.domain);
-        gauges.record(s.time(), s.particles(), space, |j| {
+        let list = s.neighbor_list();
+        gauges.record(s.time(), s.particles(), space, list, |j| {
             s.density_and_pressure(j)
         });
     };

@@ -335,6 +335,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings
     }
 
+    /// The neighbour list of the latest evaluation, with how many times a
+    /// list was built before it (from the set-up on, it included).
+    pub fn neighbor_list(&self) -> Option<(u64, &NeighborList<D>)> {
+        let list = self.neighbors.as_ref()?;
+        Some((self.neighbor_list_builds, list))
+    }
+
     /// How many times the neighbour list was built, from the set-up on.
     pub fn neighbor_list_builds(&self) -> u64 {
         self.neighbor_list_builds

@@ -54,9 +54,13 @@ fn assert_uniform<const D: usize>(n: usize) {
     // off the lattice, and across the periodic seam
     for at in [0.37, 0.999] {
         let position = Vector::from_slice(&[at; D]);
-        let s = gauges::sample(&position, 0.5, &particles, (&kernel, &domain), |j| {
-            (particles.rho[j], particles.p[j])
-        })
+        let s = gauges::sample(
+            (&position, 0.5),
+            &particles,
+            (&kernel, &domain),
+            0..particles.len(),
+            |j| (particles.rho[j], particles.p[j]),
+        )
         .unwrap();
         assert_eq!(s.t, 0.5);
         assert!((s.rho - 2.0).abs() < 1e-12, "{D}D rho {}", s.rho);
@@ -83,9 +87,13 @@ fn a_gauge_no_particle_reaches_has_no_sample() {
     let kernel = Kernel::<1>::new(KernelKind::Cubic);
     let far = Vector::from_slice(&[-3.0]);
     assert_eq!(
-        gauges::sample(&far, 0.0, &particles, (&kernel, &open), |j| {
-            (particles.rho[j], particles.p[j])
-        }),
+        gauges::sample(
+            (&far, 0.0),
+            &particles,
+            (&kernel, &open),
+            0..particles.len(),
+            |j| { (particles.rho[j], particles.p[j]) }
+        ),
         None
     );
 }
