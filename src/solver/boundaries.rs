@@ -15,14 +15,14 @@ use crate::kernel::SUPPORT;
 use crate::space::Vector;
 
 /// Planes a domain of up to three axes has: two ends each.
-const PLANES: usize = 6;
+pub(super) const PLANES: usize = 6;
 
 /// Which particles are mirrored across which planes. Plane bit 2k is axis
 /// k's lower end, 2k + 1 its upper end.
 #[derive(Default)]
 pub(super) struct MirrorPlan {
     /// Per mirrored particle, in index order, the planes it is mirrored across.
-    planes: Vec<(u32, u8)>,
+    pub(super) planes: Vec<(u32, u8)>,
     /// Per mirror, in the order they are appended, its source.
     sources: Vec<u32>,
 }
@@ -78,7 +78,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 
     /// Per particle, the planes within their `reach` of it, for those near any.
-    fn plan_mirrors(&self, reach: [f64; PLANES]) -> MirrorPlan {
+    pub(super) fn plan_mirrors(&self, reach: [f64; PLANES]) -> MirrorPlan {
         let mut plan = MirrorPlan::default();
         for (i, x) in self.particles.x.iter().enumerate() {
             let near = self.planes_within(x, reach);

@@ -766,8 +766,14 @@ mod tests {
 
     /// A line of gas at rest between walls, set up.
     fn walled_line() -> Solver<1> {
-        let n = 100;
-        let dx = 1.0 / n as f64;
+        line_between_walls(&[0.01; 100])
+    }
+
+    /// A line of gas at rest and density 1 between walls, its particles
+    /// `widths` wide from the lower wall on, set up.
+    fn line_between_walls(widths: &[f64]) -> Solver<1> {
+        let n = widths.len();
+        let upper: f64 = widths.iter().sum();
         let materials = Materials::new(&[MaterialSpec {
             name: "gas".into(),
             eos: Eos::IdealGas(IdealGas {
@@ -787,7 +793,7 @@ mod tests {
         let config = SolverConfig {
             domain: Domain {
                 lower: Vector([0.0]),
-                upper: Vector([1.0]),
+                upper: Vector([upper]),
                 boundary: [Boundary::Wall],
             },
             kernel: Kernel::new(KernelKind::Cubic),
@@ -805,14 +811,52 @@ mod tests {
             geometry: Geometry::Planar,
             density: DensityEstimate::Mass,
         };
+        let lower_edges = widths.iter().scan(0.0, |edge, &dx| {
+            *edge += dx;
+            Some(*edge - dx)
+        });
         let particles = Particles::new(
-            (0..n).map(|i| Vector([(i as f64 + 0.5) * dx])).collect(),
+            lower_edges
+                .zip(widths)
+                .map(|(x, dx)| Vector([x + 0.5 * dx]))
+                .collect(),
             vec![Vector::zero(); n],
-            vec![dx; n],
+            widths.to_vec(),
             vec![1.0; n],
-            vec![1.2 * dx; n],
+            widths.iter().map(|dx| 1.2 * dx).collect(),
         );
         Solver::new(config, effects, particles).unwrap()
+    }
+
+    #[test]
+    fn each_wall_mirrors_its_own_neighbourhood_and_misses_no_pair() {
+        // each particle 3 % wider than the one below: the upper wall's
+        // neighbours are 80 times wider than the lower's
+        let widths: Vec<f64> = (0..150).map(|i| 1e-3 * 1.03_f64.powi(i)).collect();
+        let mut solver = line_between_walls(&widths);
+        let (rho, a) = (solver.particles.rho.clone(), solver.particles.a.clone());
+        let mirrored = solver.mirror_plan.planes.len();
+        // the plan as the largest h anywhere would make it: a superset,
+        // which the kept plan's check accepts
+        let h_max = solver.particles.h.iter().cloned().fold(0.0, f64::max);
+        solver.mirror_plan = solver.plan_mirrors([solver.reach(h_max); boundaries::PLANES]);
+        solver.neighbors = None;
+        let mirrored_by_h_max = solver.mirror_plan.planes.len();
+        solver.compute_rates(0.0).unwrap();
+        assert!(
+            mirrored * 4 < mirrored_by_h_max,
+            "{mirrored} mirrored against {mirrored_by_h_max}"
+        );
+        for i in 0..widths.len() {
+            let (rho_wide, a_wide) = (solver.particles.rho[i], solver.particles.a[i][0]);
+            assert!((rho[i] - rho_wide).abs() <= 1e-12 * rho_wide, "ρ of {i}");
+            let scale = rho_wide * widths[i].powi(-1) * 1e-12;
+            assert!(
+                (a[i][0] - a_wide).abs() <= scale,
+                "a of {i}: {} {a_wide}",
+                a[i][0]
+            );
+        }
     }
 
     #[test]
