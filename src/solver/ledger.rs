@@ -108,7 +108,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         accumulate(&mut self.ledger.wall_angular_impulse, angular_impulse, 1.0);
     }
 
-    /// Lowers the ledger's minima to the particles' current ρ and e.
+    /// Lowers the ledger's minima to the particles' current ρ and e (on
+    /// individual steps a particle no active one reads keeps the ρ of its
+    /// latest evaluation or prediction).
     pub(super) fn record_extremes(&mut self) {
         let p = &self.particles;
         let lowest = |values: &[f64]| {

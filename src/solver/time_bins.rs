@@ -126,6 +126,14 @@ fn ticks(level: u8) -> u64 {
 }
 
 impl<const D: usize, E: Effect> Solver<D, E> {
+    fn bins(&self) -> &TimeBins {
+        self.bins.as_ref().expect("individual steps have bins")
+    }
+
+    fn bins_mut(&mut self) -> &mut TimeBins {
+        self.bins.as_mut().expect("individual steps have bins")
+    }
+
     /// One step of the particles whose steps end first, beginning an
     /// interval toward `t_stop` if none is under way.
     pub(super) fn step_individually(&mut self, t_stop: f64) -> Result<(), Breakdown> {
@@ -193,7 +201,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         &self,
         neighbour_level: impl Fn(usize) -> u8 + Sync,
     ) -> Result<Vec<u8>, Breakdown> {
-        let bins = self.bins.as_ref().expect("individual steps have bins");
+        let bins = self.bins();
         let list = self.neighbors.as_ref().expect("built at the evaluation");
         let p = &self.particles;
         let domain = &self.config.domain;
@@ -230,7 +238,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// The active particles begin steps of `levels` (in the order of
     /// `actives`) now: the opening half kicks.
     fn open_steps(&mut self, levels: &[u8]) {
-        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let bins = self.bins_mut();
         let now = bins.now;
         for (k, &level) in levels.iter().enumerate() {
             let i = bins.actives[k];
@@ -238,10 +246,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             bins.previous[i] = bins.step_of(i).0;
         }
         self.book_active_kicks(|solver, i| {
-            let (bins, p) = (
-                solver.bins.as_ref().expect("individual steps have bins"),
-                &solver.particles,
-            );
+            let (bins, p) = (solver.bins(), &solver.particles);
             let half = 0.5 * bins.step_of(i).0;
             Kick {
                 length: half,
@@ -347,13 +352,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             });
         bins.now = next;
         self.book_active_kicks(|solver, i| Kick {
-            length: 0.5
-                * solver
-                    .bins
-                    .as_ref()
-                    .expect("individual steps have bins")
-                    .step_of(i)
-                    .0,
+            length: 0.5 * solver.bins().step_of(i).0,
             before: solver.v_half[i],
             after: solver.particles.v[i],
         });
@@ -363,7 +362,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.record_extremes();
         self.audit()?;
         if self.bins.as_ref().is_some_and(|bins| bins.now < TICKS) {
-            let bins = self.bins.as_ref().expect("individual steps have bins");
+            let bins = self.bins();
             let levels = self.levels_allowed(|j| bins.level[j])?;
             self.open_steps(&levels);
             self.wake_neighbours();
@@ -467,13 +466,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
 
     /// `book_kicks` for the active particles.
     fn book_active_kicks(&mut self, kick: impl Fn(&Self, usize) -> Kick<D>) {
-        let bins = self.bins.as_mut().expect("individual steps have bins");
+        let bins = self.bins_mut();
         let actives = std::mem::take(&mut bins.actives);
         self.book_kicks(&actives, kick);
-        self.bins
-            .as_mut()
-            .expect("individual steps have bins")
-            .actives = actives;
+        self.bins_mut().actives = actives;
     }
 
     /// Carries every particle's h from its latest evaluation to t by the
@@ -564,7 +560,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// a radius ρ = λ / ĝ, `curvilinear`), p and c from its EOS, with h as
     /// `carry_smoothing_lengths` carried it.
     fn predicted(&self, i: usize, t: f64) -> Predicted<D> {
-        let bins = self.bins.as_ref().expect("individual steps have bins");
+        let bins = self.bins();
         let p = &self.particles;
         let rate = self.density_rate[i] / bins.kernel_rho_evaluated[i];
         let kernel_rho = bins.kernel_rho_evaluated[i] * (rate * (t - bins.evaluated_at[i])).exp();
