@@ -8,7 +8,7 @@
 //! moved), and the plan is made again only when a particle it does not
 //! mirror across a plane comes within a support of that plane.
 
-use super::{Breakdown, Solver, H_GROWTH};
+use super::{Breakdown, Solver, StepMode, H_GROWTH};
 use crate::domain::{Boundary, Domain};
 use crate::effects::{Effect, Fault};
 use crate::kernel::SUPPORT;
@@ -165,14 +165,24 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .filter(|&k| domain.is_periodic(k))
             .map(|k| 0.5 * domain.length(k))
             .fold(f64::INFINITY, f64::min);
-        (SUPPORT * h * skin_factor::<D>()).min(half_box)
+        let skin = skin_factor::<D>(self.config.time_step.mode);
+        (SUPPORT * h * skin).min(half_box)
     }
 }
 
-/// Candidates reach this factor times the support: the skin adds half the
-/// support's volume again, which lets the list serve several steps.
-fn skin_factor<const D: usize>() -> f64 {
-    1.5_f64.powf(1.0 / D as f64)
+/// Candidates reach this factor times the support, which lets the list
+/// serve several steps: the skin adds half the support's volume again, or
+/// as much again on individual steps, where a tick evaluates few particles
+/// and a rebuild weighs more against its pair work. Measured on the 2D
+/// Sedov blast at 32 000 particles (2 threads): on individual steps the
+/// doubled volume halves the rebuilds (436 to 229) and the solve goes from
+/// 14.1 to 12.4 s; on the global step it saves nothing (23.0 s to 22.9 s).
+fn skin_factor<const D: usize>(mode: StepMode) -> f64 {
+    let volume = match mode {
+        StepMode::Global => 1.5_f64,
+        StepMode::Individual => 2.0,
+    };
+    volume.powf(1.0 / D as f64)
 }
 
 /// The images of a particle at x moving at v across `planes` (bits as in
