@@ -443,19 +443,19 @@ impl<const D: usize> Recorder<D> {
                 self.reaching_build = Some(build);
             }
             Some(_) => {}
-            None => self.reaching_build = None,
+            None => {
+                self.reaching = vec![(0..n as u32).collect(); self.positions.len()];
+                self.reaching_build = None;
+            }
         }
-        for (g, (position, record)) in self.positions.iter().zip(&mut self.records).enumerate() {
+        for ((position, record), reaching) in self
+            .positions
+            .iter()
+            .zip(&mut self.records)
+            .zip(&self.reaching)
+        {
             // the list's mirrors (past the n particles) are not sampled
-            let candidates: Box<dyn Iterator<Item = usize>> = match self.reaching_build {
-                Some(_) => Box::new(
-                    self.reaching[g]
-                        .iter()
-                        .map(|&j| j as usize)
-                        .filter(move |&j| j < n),
-                ),
-                None => Box::new(0..n),
-            };
+            let candidates = reaching.iter().map(|&j| j as usize).filter(|&j| j < n);
             let sampled = sample(
                 (position, t),
                 particles,

@@ -13,6 +13,14 @@ pub const CHUNK: usize = 256;
 /// times slower than one with `CHUNK`).
 pub const SWEEP: usize = 4096;
 
+/// Of `n` particles, how many a parallel task of a pass over the
+/// `evaluated` of them takes: about `CHUNK` evaluated particles each, so
+/// that a tick of individual steps with a few active particles is not
+/// split among threads.
+pub fn particles_per_task(n: usize, evaluated: usize) -> usize {
+    CHUNK * n / evaluated.max(1)
+}
+
 /// The per-particle state, one column per field in the particles' order
 /// (wall mirrors appended during a rate evaluation).
 #[derive(Clone, Debug, Default)]

@@ -3,7 +3,7 @@
 //! evaluation. With a global step every particle is evaluated at once; with
 //! individual steps only those whose step ends now, each after its own step.
 
-use crate::particles::CHUNK;
+use crate::particles;
 use std::time::Instant;
 
 /// When and for whom the rates are evaluated.
@@ -80,11 +80,11 @@ impl<'a> Evaluation<'a> {
     }
 
     /// Of `n` particles, how many a parallel task of a pass over the
-    /// evaluated ones takes: about `CHUNK` evaluated particles each.
+    /// evaluated ones takes (`particles::particles_per_task`).
     pub fn particles_per_task(&self, n: usize) -> usize {
         match self.since {
-            Since::All(_) => CHUNK,
-            Since::Each { evaluated, .. } => CHUNK * n / evaluated.max(1),
+            Since::All(_) => particles::particles_per_task(n, n),
+            Since::Each { evaluated, .. } => particles::particles_per_task(n, evaluated),
         }
     }
 }

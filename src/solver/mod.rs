@@ -691,13 +691,10 @@ fn confine<const D: usize>(domain: &Domain<D>, centre: bool, x: &mut Vector<D>, 
 
 impl<const D: usize, E: Effect> Solver<D, E> {
     /// Of the first `n` particles, how many a parallel task of a pass over
-    /// the evaluated ones takes: about `CHUNK` evaluated particles each, so
-    /// that a tick of a few active particles is not split among threads.
+    /// the evaluated ones takes (`particles::particles_per_task`).
     fn particles_per_task(&self, n: usize) -> usize {
-        match &self.bins {
-            Some(bins) => CHUNK * n / bins.actives.len().max(1),
-            None => CHUNK,
-        }
+        let evaluated = self.bins.as_ref().map_or(n, |bins| bins.actives.len());
+        crate::particles::particles_per_task(n, evaluated)
     }
 }
 
