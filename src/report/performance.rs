@@ -46,8 +46,9 @@ pub fn section(page: &mut String, performance: &Performance) {
     let _ = writeln!(
         page,
         "# Performance\n\nMeasured by the {} main job at `{}` on this machine, in one run (the \
-         machines are noisy: compare within a table, not across runs). The studies step all \
-         particles on one global time step; the last table sets individual time steps against it.\n",
+         machines are noisy: compare within a table, not across runs). The studies timed here \
+         step all particles on one global time step (of the others, the free-air study steps \
+         individually); the last table sets individual time steps against it.\n",
         performance.tier.name(),
         performance.revision
     );
