@@ -612,6 +612,20 @@ fn check_neighbor_list<const D: usize>(
             }
         }
     }
+    // A point (a gauge's) is covered, after the motion, only by the
+    // particles `reaching` names: every j with |x_j − point| < needed(j).
+    for _ in 0..20 {
+        let point = rng.point(&domain.lower, &domain.upper);
+        let reaching = list.reaching(&point, &domain);
+        for (j, x) in moved.iter().enumerate() {
+            if domain.separation(&point, x).norm() < needed(j) {
+                assert!(
+                    reaching.contains(&(j as u32)),
+                    "{label}: {j} covers the point but is not among those reaching it"
+                );
+            }
+        }
+    }
     // A support wider than what is left of a reach needs a new list.
     assert!(!list.update(&moved, &domain, |i| reach[i]));
     // So does one particle moving across its skin.
