@@ -170,6 +170,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 }
 
+/// The particle behind index j of an evaluation with `n` particles and the
+/// mirrors of `mirror_sources` after them: j itself, or a mirror's source.
+#[inline]
+pub(super) fn source_of(j: usize, n: usize, mirror_sources: &[u32]) -> usize {
+    j.checked_sub(n).map_or(j, |k| mirror_sources[k] as usize)
+}
+
 /// Candidates reach this factor times the support, which lets the list
 /// serve several steps: the skin adds half the support's volume again, or
 /// as much again on individual steps, where a tick evaluates few particles

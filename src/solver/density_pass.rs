@@ -2,6 +2,7 @@
 //! together by an effect that adapts h, or at fixed h), the pressure and
 //! sound speed of its material, and the terms of the force pass.
 
+use super::boundaries::source_of;
 use super::{evaluates, Breakdown, ForceTerms, Solver, H_GROWTH, MAX_REBUILDS};
 use crate::density::{density_sums, DensityState};
 use crate::effects::{Effect, Fault, Smoothing};
@@ -223,10 +224,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         mirror_sources: &[u32],
         rebuilds: usize,
     ) -> Result<(), Breakdown> {
-        let source = |i: usize| match i.checked_sub(n) {
-            Some(k) => mirror_sources[k] as usize,
-            None => i,
-        };
+        let source = |i: usize| source_of(i, n, mirror_sources);
         if rebuilds > MAX_REBUILDS {
             let i = self
                 .outgrown

@@ -1,6 +1,7 @@
 //! The force pass: accelerations, energy rates and signal speeds of grad-h
 //! SPH, each pair's pressure terms and whatever the effects add to them.
 
+use super::boundaries::source_of;
 use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
 use crate::neighbor_list::Neighbour;
@@ -89,7 +90,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                             f_i,
                             f_j,
                             particles: p,
-                            source_j: j.checked_sub(n).map_or(j, |k| mirror_sources[k] as usize),
+                            source_j: source_of(j, n, mirror_sources),
                         };
                         effects.pair(&pair, &mut force, sum);
                         signal = signal.max(force.signal);

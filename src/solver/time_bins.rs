@@ -31,6 +31,7 @@
 //! only the particle's own state and its neighbours' levels (maxima), so
 //! the steps do not depend on the thread count.
 
+use super::boundaries::source_of;
 use super::sources::Kick;
 use super::{close_steps, confine, Breakdown, ForceTerms, Solver};
 use crate::density::DensityState;
@@ -509,10 +510,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let mut read = Vec::new();
         for &i in &bins.actives {
             for &j in list.candidates(i) {
-                let j = match j as usize {
-                    j if j < n => j,
-                    mirror => mirror_sources[mirror - n] as usize,
-                };
+                let j = source_of(j as usize, n, mirror_sources);
                 if !bins.active[j] && bins.predicted_at[j] != t {
                     bins.predicted_at[j] = t;
                     read.push(j);
