@@ -104,6 +104,12 @@ impl Effect for Conduction {
         }
     }
 
+    fn before_forces<const D: usize>(&mut self, evaluation: &Evaluation, particles: &Particles<D>) {
+        if let Some(switch) = &mut self.switch {
+            switch.before_forces(evaluation, particles);
+        }
+    }
+
     #[inline]
     fn pair<const D: usize>(
         &self,

@@ -8,7 +8,7 @@
 //! The pair uses ᾱ_ij = ½ (α_i + α_j), which keeps the heat exchanged by
 //! each pair equal and opposite.
 
-use super::switch::{relax, Bounds, Coefficients};
+use super::switch::{relax, Advance, Bounds, Coefficients};
 use super::{Evaluation, Pair};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
@@ -75,20 +75,39 @@ impl ConductionSwitch {
         self.laplacian = vec![0.0; particles.len()];
     }
 
-    /// Advances every particle's α_u to the evaluation's time, with the ∇²u
-    /// its latest force pass measured.
+    /// Advances the evaluated particles' α_u to the evaluation's time, with
+    /// the ∇²u each one's latest force pass measured.
     pub fn before_density<const D: usize>(
         &mut self,
         evaluation: &Evaluation,
         particles: &Particles<D>,
     ) {
+        self.advance_coefficients(evaluation, Advance::Evaluated, particles);
+    }
+
+    /// The same for the inactive particles the force pass reads.
+    pub fn before_forces<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
+        self.advance_coefficients(evaluation, Advance::ReadInactive, particles);
+    }
+
+    fn advance_coefficients<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        which: Advance,
+        particles: &Particles<D>,
+    ) {
         let p = particles;
         let (bounds, decay, laplacian) = (self.bounds, self.decay, &self.laplacian);
-        self.coefficients.update(evaluation, |i, alpha, dt| {
-            let source = p.h[i] * laplacian[i].abs() / p.e[i].max(0.0).sqrt();
-            let source = if source.is_nan() { 0.0 } else { source };
-            relax(alpha, dt, decay * p.c[i] / p.h[i], source, bounds)
-        });
+        self.coefficients
+            .advance(evaluation, which, |i, alpha, dt| {
+                let source = p.h[i] * laplacian[i].abs() / p.e[i].max(0.0).sqrt();
+                let source = if source.is_nan() { 0.0 } else { source };
+                relax(alpha, dt, decay * p.c[i] / p.h[i], source, bounds)
+            });
     }
 
     /// Adds the pair's term of ∇²u.

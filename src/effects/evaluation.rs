@@ -1,7 +1,8 @@
-//! A rate evaluation as the effects see it before the density pass: its
-//! time, the particles it evaluates and how long since each one's previous
-//! evaluation. With a global step every particle is evaluated at once; with
-//! individual steps only those whose step ends now, each after its own step.
+//! A rate evaluation as the effects see it: its time, the particles it
+//! evaluates and how long since each one's previous evaluation, and after
+//! the density pass the particles it does not evaluate but reads. With a
+//! global step every particle is evaluated at once; with individual steps
+//! only those whose step ends now, each after its own step.
 
 use crate::particles;
 use std::time::Instant;
@@ -27,6 +28,9 @@ enum Since<'a> {
         active: &'a [bool],
         evaluated_at: &'a [f64],
         evaluated: usize,
+        /// The inactive particles the force pass reads, predicted to `t`
+        /// (known after the density pass; empty before it).
+        read_inactive: &'a [usize],
     },
 }
 
@@ -49,8 +53,47 @@ impl<'a> Evaluation<'a> {
                 active,
                 evaluated_at,
                 evaluated,
+                read_inactive: &[],
             },
             deadline: None,
+        }
+    }
+
+    /// The same evaluation after its density pass, which predicted to `t`
+    /// the inactive particles `read_inactive` that the force pass reads.
+    pub fn reading(self, read_inactive: &'a [usize]) -> Self {
+        let since = match self.since {
+            Since::Each {
+                active,
+                evaluated_at,
+                evaluated,
+                ..
+            } => Since::Each {
+                active,
+                evaluated_at,
+                evaluated,
+                read_inactive,
+            },
+            all => all,
+        };
+        Self { since, ..self }
+    }
+
+    /// Whether the evaluation evaluates particle i.
+    #[inline]
+    pub fn evaluates(&self, i: usize) -> bool {
+        match self.since {
+            Since::All(_) => true,
+            Since::Each { active, .. } => active[i],
+        }
+    }
+
+    /// The particles the force pass reads but the evaluation does not
+    /// evaluate (none on one global step), once the density pass is done.
+    pub fn read_inactive(&self) -> &'a [usize] {
+        match self.since {
+            Since::All(_) => &[],
+            Since::Each { read_inactive, .. } => read_inactive,
         }
     }
 

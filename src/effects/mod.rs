@@ -236,6 +236,18 @@ pub trait Effect: Send + Sync {
     ) {
     }
 
+    /// At each evaluation, after the density pass, with the inactive
+    /// particles the force pass reads predicted to its time
+    /// (`Evaluation::read_inactive`; none on one global step): a
+    /// coefficient that the pairs read and that advances where it is read
+    /// advances here for them.
+    fn before_forces<const D: usize>(
+        &mut self,
+        _evaluation: &Evaluation,
+        _particles: &Particles<D>,
+    ) {
+    }
+
     /// Solves particle i's smoothing length with its density from `h`
     /// (`sums(h)` gives ρ and ∂ρ/∂h).
     fn solve_smoothing<const D: usize>(

@@ -53,6 +53,16 @@ macro_rules! effect_set {
                 })*
             }
 
+            fn before_forces<const D: usize>(
+                &mut self,
+                evaluation: &$crate::effects::Evaluation,
+                particles: &$crate::particles::Particles<D>,
+            ) {
+                $(if let Some(effect) = &mut self.$name {
+                    effect.before_forces(evaluation, particles);
+                })*
+            }
+
             fn solve_smoothing<const D: usize>(
                 &self,
                 mass: f64,

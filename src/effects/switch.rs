@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use super::Evaluation;
-use crate::particles::SWEEP;
+use crate::particles::{CHUNK, SWEEP};
 
 /// The coefficient moves over [min, max].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,17 +50,28 @@ pub fn relax(alpha: f64, dt: f64, decay_rate: f64, source: f64, bounds: Bounds) 
     (balance + (alpha - balance) * (-rate * dt).exp()).clamp(bounds.min, bounds.max)
 }
 
-/// The coefficients: each evaluation first advances every particle's over
-/// the time since it was last advanced, with what the particle's latest
-/// force pass measured. With individual steps the particles not evaluated
-/// advance too, so that a pair's ᾱ_ij reads each side's coefficient now,
-/// not at its last evaluation.
+/// Whose coefficients an evaluation advances.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Advance {
+    /// The particles it evaluates, before the density pass.
+    Evaluated,
+    /// The inactive particles its force pass reads, after the density pass.
+    ReadInactive,
+}
+
+/// The coefficients: each evaluation first advances every particle it
+/// evaluates over the time since that particle's coefficient was last
+/// advanced, with what the particle's latest force pass measured. With
+/// individual steps the inactive particles the force pass reads advance
+/// too, after the density pass has predicted them to the evaluation's
+/// time, so that a pair's ᾱ_ij reads each side's coefficient now, not at
+/// its last evaluation; the others wait until they are read.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Coefficients {
     /// α_i of each particle, in the particles' order.
     pub alpha: Vec<f64>,
-    /// The time α_i was last advanced to (none before the first evaluation).
-    advanced_to: Option<f64>,
+    /// The time each α_i was last advanced to (none before the first evaluation).
+    advanced_to: Vec<Option<f64>>,
 }
 
 impl Coefficients {
@@ -68,26 +79,48 @@ impl Coefficients {
     pub fn new(n: usize, bounds: Bounds) -> Self {
         Self {
             alpha: vec![bounds.min; n],
-            advanced_to: None,
+            advanced_to: vec![None; n],
         }
     }
 
-    /// Sets every α_i to `update(i, α_i, elapsed)`, in parallel, `elapsed`
-    /// the time since the previous evaluation (none at the first).
-    pub fn update(
+    /// Sets α_i to `update(i, α_i, elapsed)` for the particles `which`
+    /// names, `elapsed` the time since α_i was last advanced (none at the
+    /// first evaluation: α_i stays).
+    pub fn advance(
         &mut self,
         evaluation: &Evaluation,
+        which: Advance,
         update: impl Fn(usize, f64, f64) -> f64 + Sync,
     ) {
-        if let Some(previous) = self.advanced_to {
-            let elapsed = evaluation.t - previous;
-            self.alpha
-                .par_iter_mut()
+        let t = evaluation.t;
+        let advanced = |i: usize, alpha: f64, advanced_to: Option<f64>| match advanced_to {
+            Some(previous) => update(i, alpha, t - previous),
+            None => alpha,
+        };
+        match which {
+            Advance::Evaluated => (&mut self.alpha, &mut self.advanced_to)
+                .into_par_iter()
                 .enumerate()
                 .with_min_len(SWEEP)
-                .for_each(|(i, alpha)| *alpha = update(i, *alpha, elapsed));
+                .filter(|(i, _)| evaluation.evaluates(*i))
+                .for_each(|(i, (alpha, advanced_to))| {
+                    *alpha = advanced(i, *alpha, *advanced_to);
+                    *advanced_to = Some(t);
+                }),
+            Advance::ReadInactive => {
+                let (alpha, advanced_to) = (&self.alpha, &self.advanced_to);
+                let read: Vec<(usize, f64)> = evaluation
+                    .read_inactive()
+                    .par_iter()
+                    .with_min_len(CHUNK)
+                    .filter(|&&i| advanced_to[i] != Some(t))
+                    .map(|&i| (i, advanced(i, alpha[i], advanced_to[i])))
+                    .collect();
+                for (i, alpha) in read {
+                    (self.alpha[i], self.advanced_to[i]) = (alpha, Some(t));
+                }
+            }
         }
-        self.advanced_to = Some(evaluation.t);
     }
 
     /// ½ (α_i + α_j) of a pair (j the real particle behind a mirror).
@@ -125,16 +158,38 @@ mod tests {
     }
 
     #[test]
-    fn every_particle_advances_from_the_previous_evaluation_evaluated_or_not() {
+    fn a_coefficient_advances_where_it_is_evaluated_or_read_each_over_its_own_elapsed_time() {
         let mut coefficients = Coefficients::new(3, BOUNDS);
         let add_elapsed = |_: usize, alpha: f64, elapsed: f64| alpha + elapsed;
-        coefficients.update(&Evaluation::all(0.0, None), add_elapsed);
+        let all = Evaluation::all(0.0, None);
+        coefficients.advance(&all, Advance::Evaluated, add_elapsed);
         assert_eq!(coefficients.alpha, vec![0.1; 3]);
-        let evaluation = Evaluation::each(0.5, (&[true, false, true], 2), &[0.0, 0.0, 0.0]);
-        coefficients.update(&evaluation, add_elapsed);
-        assert_eq!(coefficients.alpha, vec![0.6; 3]);
-        let evaluation = Evaluation::each(0.75, (&[false, true, false], 1), &[0.5, 0.0, 0.5]);
-        coefficients.update(&evaluation, add_elapsed);
-        assert_eq!(coefficients.alpha, vec![0.85; 3]);
+        // particle 0 evaluated, particle 1 read by it, particle 2 neither
+        let evaluation = Evaluation::each(0.5, (&[true, false, false], 1), &[0.0; 3]);
+        coefficients.advance(&evaluation, Advance::Evaluated, add_elapsed);
+        assert_eq!(coefficients.alpha, vec![0.6, 0.1, 0.1]);
+        let read = [1];
+        coefficients.advance(
+            &evaluation.reading(&read),
+            Advance::ReadInactive,
+            add_elapsed,
+        );
+        assert_eq!(coefficients.alpha, vec![0.6, 0.6, 0.1]);
+        // particle 2 catches up over the whole 0.75 when it is evaluated, and
+        // a particle read twice in one evaluation advances once
+        let evaluation = Evaluation::each(0.75, (&[false, false, true], 1), &[0.5, 0.0, 0.0]);
+        coefficients.advance(&evaluation, Advance::Evaluated, add_elapsed);
+        let read = [0, 0];
+        coefficients.advance(
+            &evaluation.reading(&read),
+            Advance::ReadInactive,
+            add_elapsed,
+        );
+        coefficients.advance(
+            &evaluation.reading(&read),
+            Advance::ReadInactive,
+            add_elapsed,
+        );
+        assert_eq!(coefficients.alpha, vec![0.85, 0.6, 0.85]);
     }
 }

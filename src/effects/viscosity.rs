@@ -97,6 +97,12 @@ impl Effect for Viscosity {
         }
     }
 
+    fn before_forces<const D: usize>(&mut self, evaluation: &Evaluation, particles: &Particles<D>) {
+        if let Some(switch) = &mut self.switch {
+            switch.before_forces(evaluation, particles);
+        }
+    }
+
     #[inline]
     fn pair<const D: usize>(&self, pair: &Pair<D>, force: &mut PairForce, sum: &mut Self::PairSum) {
         let p = pair.particles;

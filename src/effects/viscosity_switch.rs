@@ -26,7 +26,7 @@
 //! the radius add their strain v/r: ∇·v = ∂v/∂r + (j − 1) v/r, and the
 //! shear counts them among its D axes.
 
-use super::switch::{relax, Bounds, Coefficients};
+use super::switch::{relax, Advance, Bounds, Coefficients};
 use super::{Context, Evaluation, Pair};
 use crate::kernel::SUPPORT;
 use crate::particles::Particles;
@@ -219,19 +219,15 @@ impl ViscositySwitch {
         self.interval_before = vec![None; n];
     }
 
-    /// Advances every particle's α to the evaluation's time, with what its
-    /// latest force pass measured, and keeps the evaluated particles' flow
-    /// for the rate of change of ∇·v.
+    /// Advances the evaluated particles' α to the evaluation's time, with
+    /// what their latest force pass measured, and keeps their flow for the
+    /// rate of change of ∇·v.
     pub fn before_density<const D: usize>(
         &mut self,
         evaluation: &Evaluation,
         particles: &Particles<D>,
     ) {
-        let mut coefficients = std::mem::take(&mut self.coefficients);
-        coefficients.update(evaluation, |i, alpha, dt| {
-            self.advance(i, alpha, dt, particles.h[i], particles.c[i])
-        });
-        self.coefficients = coefficients;
+        self.advance_coefficients(evaluation, Advance::Evaluated, particles);
         for (i, (before, interval)) in self
             .flow_before
             .iter_mut()
@@ -242,6 +238,28 @@ impl ViscositySwitch {
                 (*before, *interval) = (self.flow[i], Some(dt));
             }
         }
+    }
+
+    /// Advances the α of the inactive particles the force pass reads.
+    pub fn before_forces<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        particles: &Particles<D>,
+    ) {
+        self.advance_coefficients(evaluation, Advance::ReadInactive, particles);
+    }
+
+    fn advance_coefficients<const D: usize>(
+        &mut self,
+        evaluation: &Evaluation,
+        which: Advance,
+        particles: &Particles<D>,
+    ) {
+        let mut coefficients = std::mem::take(&mut self.coefficients);
+        coefficients.advance(evaluation, which, |i, alpha, dt| {
+            self.advance(i, alpha, dt, particles.h[i], particles.c[i])
+        });
+        self.coefficients = coefficients;
     }
 
     /// Adds the pair to what the particle's flow sums.

@@ -590,13 +590,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// its outcome.
     fn compute_rates(&mut self, t: f64) -> Result<(), Breakdown> {
         let started = Instant::now();
-        let evaluation = match &self.bins {
-            Some(bins) => {
-                Evaluation::each(t, (&bins.active, bins.actives.len()), &bins.evaluated_at)
-            }
-            None => Evaluation::all(t, self.rates_time),
-        }
-        .with_deadline(self.deadline());
+        let evaluation =
+            evaluation_of(self.bins.as_ref(), t, self.rates_time).with_deadline(self.deadline());
         self.effects.before_density(&evaluation, &self.particles);
         self.timings.effects += started.elapsed().as_secs_f64();
         // a long pass (the kinetics' substeps) is not left to run on
@@ -640,6 +635,16 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.timings.density += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
+        let read_inactive = self
+            .bins
+            .as_ref()
+            .map_or(&[][..], |bins| &bins.read_inactive);
+        let evaluation =
+            evaluation_of(self.bins.as_ref(), t, self.rates_time).reading(read_inactive);
+        self.effects.before_forces(&evaluation, &self.particles);
+        self.timings.effects += started.elapsed().as_secs_f64();
+
+        let started = Instant::now();
         self.compute_forces(n, mirror_sources);
         self.add_sources(t, n);
         self.rates_time = Some(t);
@@ -651,6 +656,20 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         };
         self.timings.forces += started.elapsed().as_secs_f64();
         Ok(())
+    }
+}
+
+/// The evaluation at `t` as the effects see it: every particle on one
+/// global step (the previous evaluation at `previous`), else the particles
+/// the bins mark active.
+fn evaluation_of(
+    bins: Option<&time_bins::TimeBins>,
+    t: f64,
+    previous: Option<f64>,
+) -> Evaluation<'_> {
+    match bins {
+        Some(bins) => Evaluation::each(t, (&bins.active, bins.actives.len()), &bins.evaluated_at),
+        None => Evaluation::all(t, previous),
     }
 }
 

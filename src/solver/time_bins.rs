@@ -82,6 +82,9 @@ pub(super) struct TimeBins {
     h_evaluated: Vec<f64>,
     /// When each particle's state was last predicted (`predict_read`).
     predicted_at: Vec<f64>,
+    /// The inactive particles the evaluation under way reads, once
+    /// `predict_read` has predicted them.
+    pub(super) read_inactive: Vec<usize>,
     /// The least level each particle's neighbours allow it (wake-ups).
     required: Vec<AtomicU8>,
     /// Each particle's latest step length, which its next step may at
@@ -507,7 +510,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             return;
         };
         let list = self.neighbors.as_ref().expect("built at the evaluation");
-        let mut read = Vec::new();
+        let mut read = std::mem::take(&mut bins.read_inactive);
+        read.clear();
         for &i in &bins.actives {
             for &j in list.candidates(i) {
                 let j = source_of(j as usize, n, mirror_sources);
@@ -538,6 +542,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 state.terms,
             );
         }
+        self.bins_mut().read_inactive = read;
     }
 
     /// Particle i's density and pressure now: as evaluated or predicted at
