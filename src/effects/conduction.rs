@@ -6,6 +6,7 @@
 //! `alpha` bounds.
 
 use super::conduction_switch::{ConductionSwitch, ConductionSwitchSpec};
+use super::switch::Advance;
 use super::{Context, Effect, EffectSpec, Evaluation, Pair, PairForce};
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
@@ -106,7 +107,7 @@ impl Effect for Conduction {
 
     fn before_forces<const D: usize>(&mut self, evaluation: &Evaluation, particles: &Particles<D>) {
         if let Some(switch) = &mut self.switch {
-            switch.before_forces(evaluation, particles);
+            switch.advance_coefficients(evaluation, Advance::ReadInactive, particles);
         }
     }
 

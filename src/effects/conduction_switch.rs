@@ -85,16 +85,9 @@ impl ConductionSwitch {
         self.advance_coefficients(evaluation, Advance::Evaluated, particles);
     }
 
-    /// The same for the inactive particles the force pass reads.
-    pub fn before_forces<const D: usize>(
-        &mut self,
-        evaluation: &Evaluation,
-        particles: &Particles<D>,
-    ) {
-        self.advance_coefficients(evaluation, Advance::ReadInactive, particles);
-    }
-
-    fn advance_coefficients<const D: usize>(
+    /// Advances the coefficients of the particles `which` names (the
+    /// conduction calls it after the density pass for those it reads).
+    pub fn advance_coefficients<const D: usize>(
         &mut self,
         evaluation: &Evaluation,
         which: Advance,

@@ -5,6 +5,7 @@
 //! α = 1 and β = 2 are the usual values; scenes state both. With a `switch`
 //! (`viscosity_switch`) α is a coefficient per particle that `alpha` bounds.
 
+use super::switch::Advance;
 use super::viscosity_switch::{FlowSum, ViscositySwitch, ViscositySwitchSpec};
 use super::{Context, Effect, EffectSpec, Evaluation, Pair, PairForce};
 use crate::particles::Particles;
@@ -99,7 +100,7 @@ impl Effect for Viscosity {
 
     fn before_forces<const D: usize>(&mut self, evaluation: &Evaluation, particles: &Particles<D>) {
         if let Some(switch) = &mut self.switch {
-            switch.before_forces(evaluation, particles);
+            switch.advance_coefficients(evaluation, Advance::ReadInactive, particles);
         }
     }
 

@@ -240,16 +240,9 @@ impl ViscositySwitch {
         }
     }
 
-    /// Advances the α of the inactive particles the force pass reads.
-    pub fn before_forces<const D: usize>(
-        &mut self,
-        evaluation: &Evaluation,
-        particles: &Particles<D>,
-    ) {
-        self.advance_coefficients(evaluation, Advance::ReadInactive, particles);
-    }
-
-    fn advance_coefficients<const D: usize>(
+    /// Advances the coefficients of the particles `which` names (the
+    /// viscosity calls it after the density pass for those it reads).
+    pub fn advance_coefficients<const D: usize>(
         &mut self,
         evaluation: &Evaluation,
         which: Advance,
