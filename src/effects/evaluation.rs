@@ -61,22 +61,15 @@ impl<'a> Evaluation<'a> {
 
     /// The same evaluation after its density pass, which predicted to `t`
     /// the inactive particles `read_inactive` that the force pass reads.
-    pub fn reading(self, read_inactive: &'a [usize]) -> Self {
-        let since = match self.since {
-            Since::Each {
-                active,
-                evaluated_at,
-                evaluated,
-                ..
-            } => Since::Each {
-                active,
-                evaluated_at,
-                evaluated,
-                read_inactive,
-            },
-            all => all,
-        };
-        Self { since, ..self }
+    pub fn reading(mut self, read_inactive: &'a [usize]) -> Self {
+        if let Since::Each {
+            read_inactive: read,
+            ..
+        } = &mut self.since
+        {
+            *read = read_inactive;
+        }
+        self
     }
 
     /// Whether the evaluation evaluates particle i.
