@@ -7,12 +7,14 @@
 //! that the norms, figures and plots read. The `references!` line below
 //! registers each; adding a reference is one file and one line there. The
 //! closed-form and semi-analytic solutions they are built on (`riemann`,
-//! `sedov`, `cj`, `znd`, `noh`) are files of their own, usable alone.
+//! `sedov`, `cj`, `znd`, `noh`, `godunov`) are files of their own, usable alone.
 
 pub mod checks;
 pub mod cj;
 pub mod detonation;
 mod dormand_prince;
+pub mod finite_volume;
+pub mod godunov;
 pub mod kingery_bulmash;
 pub mod noh;
 pub mod noh_implosion;
@@ -22,6 +24,7 @@ pub mod reference;
 pub mod refined;
 pub mod riemann;
 pub mod riemann_eos;
+pub mod sampled;
 pub mod sedov;
 pub mod sedov_blast;
 pub mod shock_tube;
@@ -62,6 +65,9 @@ pub enum ExactError {
     /// The refined run could not be made.
     #[error("refined reference: {0}")]
     Refined(String),
+    /// The finite-volume solution could not be advanced.
+    #[error("finite-volume reference: {0}")]
+    FiniteVolume(#[from] godunov::GodunovError),
 }
 
 /// What a reference that is itself a run of a scene (the refined run) asks
@@ -122,6 +128,7 @@ references! {
     znd: znd_detonation::ZndSpec,
     reactor: reactor::ReactorSpec,
     refined: refined::RefinedSpec,
+    finite_volume: finite_volume::FiniteVolumeSpec,
 }
 
 /// A table's keys (all but `kind`) read into the kind's table type.

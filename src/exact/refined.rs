@@ -7,6 +7,7 @@
 use super::checks::fail;
 use super::reference::Reference;
 use super::riemann::Primitive;
+use super::sampled::{SampledLine, SampledRun};
 use super::{ExactError, ExactKind, Runs};
 use crate::materials::Materials;
 use crate::scene::Scene;
@@ -72,77 +73,25 @@ impl ExactKind for RefinedSpec {
         let snapshots = runs
             .snapshots(&self.refined_scene(scene))
             .map_err(ExactError::Refined)?;
-        Ok(Box::new(RefinedRun {
-            lines: snapshots.iter().map(Line::of).collect(),
+        Ok(Box::new(SampledRun {
+            lines: snapshots.iter().map(line_of).collect::<Vec<_>>().into(),
             lower: self.analysis_lower,
             upper: self.analysis_upper,
         }))
     }
 }
 
-/// One output time of the refined run: the particles sorted along x.
-struct Line {
-    time: f64,
-    x: Vec<f64>,
-    state: Vec<Primitive>,
-}
-
-/// The refined run of a 1D scene, measured inside [lower, upper].
-pub struct RefinedRun {
-    lines: Vec<Line>,
-    lower: f64,
-    upper: f64,
-}
-
-impl Line {
-    fn of(snapshot: &Snapshot) -> Self {
-        let mut order: Vec<usize> = (0..snapshot.len()).collect();
-        order.sort_by(|&a, &b| snapshot.x[0][a].total_cmp(&snapshot.x[0][b]));
-        Self {
-            time: snapshot.time,
-            x: order.iter().map(|&i| snapshot.x[0][i]).collect(),
-            state: order
-                .iter()
-                .map(|&i| Primitive {
-                    rho: snapshot.rho[i],
-                    v: snapshot.v[0][i],
-                    p: snapshot.p[i],
-                })
-                .collect(),
-        }
-    }
-
-    /// The state at x, linear between the neighbouring particles.
-    fn at(&self, x: f64) -> Primitive {
-        let k = self.x.partition_point(|&xk| xk < x);
-        if k == 0 {
-            return self.state[0];
-        }
-        if k == self.x.len() {
-            return self.state[k - 1];
-        }
-        let (x0, x1) = (self.x[k - 1], self.x[k]);
-        let w = (x - x0) / (x1 - x0);
-        let (a, b) = (self.state[k - 1], self.state[k]);
-        Primitive {
-            rho: a.rho + w * (b.rho - a.rho),
-            v: a.v + w * (b.v - a.v),
-            p: a.p + w * (b.p - a.p),
-        }
-    }
-}
-
-impl Reference for RefinedRun {
-    fn state(&self, s: f64, t: f64) -> Primitive {
-        let line = self
-            .lines
-            .iter()
-            .min_by(|a, b| (a.time - t).abs().total_cmp(&(b.time - t).abs()))
-            .expect("a run has its end-time snapshot");
-        line.at(s)
-    }
-
-    fn analysis(&self, _t: f64) -> (f64, f64) {
-        (self.lower, self.upper)
-    }
+/// One output time of the refined run: its particles' states along x.
+fn line_of(snapshot: &Snapshot) -> SampledLine {
+    let samples = (0..snapshot.len())
+        .map(|i| {
+            let state = Primitive {
+                rho: snapshot.rho[i],
+                v: snapshot.v[0][i],
+                p: snapshot.p[i],
+            };
+            (snapshot.x[0][i], state)
+        })
+        .collect();
+    SampledLine::new(snapshot.time, samples)
 }

@@ -8,7 +8,7 @@
 use std::fmt;
 
 /// Density, velocity and pressure of a gas state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Primitive {
     pub rho: f64,
     pub v: f64,

@@ -10,6 +10,7 @@ mod cli;
 mod density_estimate;
 mod effect_contract;
 mod equilibrium;
+mod finite_volume;
 mod fuzz_scene;
 mod gate;
 mod gauges;
