@@ -38,6 +38,19 @@ pub fn analysis_width(scene: &Scene, width: f64, key: &str) -> Result<(), (Strin
     Ok(())
 }
 
+/// An analysis window [lower, upper] along x must be non-empty and inside
+/// the domain.
+pub fn analysis_inside(scene: &Scene, lower: f64, upper: f64) -> Result<(), (String, String)> {
+    let (lo, hi) = (scene.domain.lower[0], scene.domain.upper[0]);
+    if !(lo <= lower && lower < upper && upper <= hi) {
+        return fail(
+            "exact.analysis_upper",
+            "the analysis interval must be non-empty and inside the domain",
+        );
+    }
+    Ok(())
+}
+
 /// A detonation speed fitted over the output times from `fit_from` needs two of them.
 pub fn fit_from(scene: &Scene, fit_from: f64) -> Result<(), (String, String)> {
     let fitted = scene

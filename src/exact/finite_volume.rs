@@ -7,7 +7,7 @@
 //! refined particle run, it shares none of the particles' errors, so the
 //! norms measure convergence to the flow, not to the method's own limit.
 
-use super::checks::{fail, gamma, unsuited};
+use super::checks::{analysis_inside, fail, gamma, unsuited};
 use super::godunov::{Ends, GodunovLine};
 use super::reference::Reference;
 use super::riemann::Primitive;
@@ -41,6 +41,16 @@ fn tiling<'a>(
     scene: &'a Scene,
     materials: &Materials,
 ) -> Result<(Vec<&'a Region>, f64), (String, String)> {
+    let uniform = |r: &Region| {
+        r.shape.is_none() && r.velocity.is_none() && r.perturbation.is_none() && r.grading.is_none()
+    };
+    if !scene.regions.iter().all(uniform) {
+        return fail(
+            "exact.kind",
+            "finite_volume needs box regions of uniform state (no shape, velocity field, \
+             perturbation or grading)",
+        );
+    }
     let mut regions: Vec<&Region> = scene.regions.iter().collect();
     regions.sort_by(|a, b| a.lower[0].total_cmp(&b.lower[0]));
     let gammas: Vec<Option<f64>> = regions.iter().map(|r| gamma(r, materials)).collect();
@@ -53,17 +63,6 @@ fn tiling<'a>(
             return fail(
                 "exact.kind",
                 "finite_volume needs every region of one ideal gas (one γ)",
-            );
-        }
-        let uniform = region.shape.is_none()
-            && region.velocity.is_none()
-            && region.perturbation.is_none()
-            && region.grading.is_none();
-        if !uniform {
-            return fail(
-                "exact.kind",
-                "finite_volume needs box regions of uniform state (no shape, velocity field, \
-                 perturbation or grading)",
             );
         }
         if region.lower[0] != reach {
@@ -118,15 +117,7 @@ impl ExactKind for FiniteVolumeSpec {
                 ),
             );
         }
-        let (lo, hi) = (scene.domain.lower[0], scene.domain.upper[0]);
-        let (lower, upper) = (self.analysis_lower, self.analysis_upper);
-        if !(lo <= lower && lower < upper && upper <= hi) {
-            return fail(
-                "exact.analysis_upper",
-                "the analysis interval must be non-empty and inside the domain",
-            );
-        }
-        Ok(())
+        analysis_inside(scene, self.analysis_lower, self.analysis_upper)
     }
 
     fn build(&self, scene: &Scene, _runs: &dyn Runs) -> Result<Box<dyn Reference>, ExactError> {

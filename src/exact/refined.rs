@@ -4,7 +4,7 @@
 //! The harness that runs scenes makes the refined run (`Runs`), and keeps
 //! it so that a sweep pays for it once.
 
-use super::checks::fail;
+use super::checks::{analysis_inside, fail};
 use super::reference::Reference;
 use super::riemann::Primitive;
 use super::sampled::{SampledLine, SampledRun};
@@ -54,15 +54,7 @@ impl ExactKind for RefinedSpec {
                 ),
             );
         }
-        let (lo, hi) = (scene.domain.lower[0], scene.domain.upper[0]);
-        let (lower, upper) = (self.analysis_lower, self.analysis_upper);
-        if !(lo <= lower && lower < upper && upper <= hi) {
-            return fail(
-                "exact.analysis_upper",
-                "the analysis interval must be non-empty and inside the domain",
-            );
-        }
-        Ok(())
+        analysis_inside(scene, self.analysis_lower, self.analysis_upper)
     }
 
     fn runs(&self, scene: &Scene) -> Vec<(Scene, &'static str)> {
