@@ -21,6 +21,7 @@
 
 use crate::domain::Domain;
 use crate::exact::kingery_bulmash::FreeAirBlast;
+use crate::exact::lagrangian::{same_model_readings, SameModelError, Zoning};
 use crate::exact::reference::radius;
 use crate::kernel::{Kernel, SUPPORT};
 use crate::neighbor_list::NeighborList;
@@ -515,4 +516,38 @@ fn empty_records(gauges: &[crate::scene::Gauge]) -> Vec<Record> {
             samples: Vec::new(),
         })
         .collect()
+}
+
+/// The scene's gauges as the same model records them on a Lagrangian line
+/// (`exact::lagrangian`), as records of the gauges' names and positions.
+pub fn same_model_records(scene: &Scene, zoning: Zoning) -> Result<Vec<Record>, SameModelError> {
+    let readings = same_model_readings(scene, zoning)?;
+    Ok(scene
+        .gauges
+        .iter()
+        .zip(readings)
+        .map(|(gauge, readings)| Record {
+            name: gauge.name.clone(),
+            position: gauge.position.clone(),
+            samples: readings
+                .iter()
+                .map(|r| Sample {
+                    t: r.t,
+                    rho: r.rho,
+                    p: r.p,
+                    v: vec![r.v],
+                })
+                .collect(),
+        })
+        .collect())
+}
+
+/// The gauges' blast figures, and `<figure>_error_<gauge>` against the
+/// Kingery–Bulmash fits where the scene compares with them, as JSON.
+pub fn figures_json(gauges: &[GaugeSummary], fit_errors: &[(String, f64)]) -> serde_json::Value {
+    let errors: serde_json::Map<String, serde_json::Value> = fit_errors
+        .iter()
+        .map(|(name, value)| (name.clone(), serde_json::json!(value)))
+        .collect();
+    serde_json::json!({ "gauges": gauges, "kingery_bulmash_errors": errors })
 }

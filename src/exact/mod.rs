@@ -16,6 +16,7 @@ mod dormand_prince;
 pub mod finite_volume;
 pub mod godunov;
 pub mod kingery_bulmash;
+pub mod lagrangian;
 pub mod noh;
 pub mod noh_implosion;
 pub mod print;

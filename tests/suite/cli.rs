@@ -56,3 +56,42 @@ fn the_library_refuses_them_too() {
         2
     );
 }
+
+#[test]
+fn a_same_model_run_refuses_a_bad_zoning_or_scene_by_name() {
+    for (args, named) in [
+        (
+            vec![
+                "exact",
+                "same-model",
+                "studies/free_air.toml",
+                "--charge-zones",
+                "2",
+            ],
+            "charge_zones",
+        ),
+        (
+            vec![
+                "exact",
+                "same-model",
+                "studies/free_air.toml",
+                "--grading",
+                "1.5",
+            ],
+            "grading",
+        ),
+        (
+            vec!["exact", "same-model", "studies/sedov.toml"],
+            "1D scene between walls",
+        ),
+        (
+            vec!["exact", "same-model", "studies/missing.toml"],
+            "studies/missing.toml",
+        ),
+    ] {
+        let (success, stderr) = study(&args);
+        assert!(!success, "{args:?} succeeded");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+    }
+}

@@ -86,3 +86,52 @@ fn outside_the_fits_nothing_is_extrapolated() {
         Err(KingeryBulmashError::Distance { .. })
     ));
 }
+
+/// The shipped free-air scene's gauges to 6 ms, as the same model records
+/// them on a Lagrangian line of `charge_zones` zones across the charge.
+fn same_model_peaks(charge_zones: usize, grading: f64) -> Vec<(String, f64, f64)> {
+    use blastsph::exact::lagrangian::Zoning;
+    use blastsph::gauges::{same_model_records, GaugeSummary};
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/free_air.toml");
+    let mut scene = blastsph::simulation::load_scene(&file).unwrap();
+    scene.end_time = 0.006;
+    let zoning = Zoning {
+        charge_zones,
+        grading,
+    };
+    same_model_records(&scene, zoning)
+        .unwrap()
+        .iter()
+        .map(GaugeSummary::of)
+        .filter_map(|g| Some((g.name.clone(), g.distance(), g.peak_overpressure?)))
+        .collect()
+}
+
+/// What the model itself gives (JWL products without afterburning, ideal
+/// air), apart from the particles: within 20 % of the fits' peaks from
+/// Z = 1 to 3 (about +5 %, -12 %, -11 % converged), and the same within
+/// 10 % when the zones are halved.
+#[test]
+fn the_same_model_on_a_lagrangian_line_comes_near_the_fits() {
+    let coarse = same_model_peaks(8, 1.0075);
+    let fine = same_model_peaks(16, 1.00375);
+    for z in [1.0, 2.0, 3.0] {
+        let peak = |peaks: &[(String, f64, f64)]| {
+            peaks
+                .iter()
+                .find(|(_, r, _)| *r == z)
+                .map(|(_, _, p)| *p)
+                .unwrap_or_else(|| panic!("the gauge at Z = {z} saw the blast by 6 ms"))
+        };
+        let fit = FreeAirBlast::new(1.0, z).unwrap().overpressure;
+        let (coarse, fine) = (peak(&coarse), peak(&fine));
+        assert!(
+            (fine / fit - 1.0).abs() < 0.2,
+            "Z = {z}: {fine} Pa against {fit}"
+        );
+        assert!(
+            (coarse / fine - 1.0).abs() < 0.1,
+            "Z = {z}: {coarse} → {fine} Pa"
+        );
+    }
+}

@@ -11,11 +11,13 @@ mod progress;
 use anyhow::{bail, Context, Result};
 use blastsph::exact::cj::TaylorWave;
 use blastsph::exact::kingery_bulmash::FreeAirBlast;
+use blastsph::exact::lagrangian::Zoning;
 use blastsph::exact::print;
 use blastsph::exact::riemann::Primitive;
 use blastsph::exact::riemann_eos::{EosRiemannProblem, Fluid};
 use blastsph::exact::sedov::{Geometry, SedovSolution};
 use blastsph::exact::znd::{ZndProblem, ZndSolution};
+use blastsph::gauges::{figures_json, fit_errors, same_model_records, GaugeSummary};
 use blastsph::io;
 use blastsph::jobs::{self, JobOptions};
 use blastsph::materials::{IdealGas, Jwl};
@@ -242,6 +244,21 @@ enum ExactCommand {
         /// Print JSON {alpha, r_shock, rho2, v2, p2} instead of the profile.
         #[arg(long)]
         summary: bool,
+    },
+    /// A 1D scene's gauges as the same model records them on a Lagrangian
+    /// line (von Neumann–Richtmyer, each explosive detonated at once at
+    /// constant volume): each gauge's arrival, peak, impulses and durations,
+    /// and their errors against Kingery–Bulmash where the scene compares
+    /// with it, as JSON. It tells the model's own error from the particles'.
+    SameModel {
+        /// The scene file.
+        scene: PathBuf,
+        /// Equal zones across the innermost region (the charge).
+        #[arg(long, default_value_t = 20)]
+        charge_zones: usize,
+        /// Each zone outside it this factor wider than the one inside.
+        #[arg(long, default_value_t = 1.003)]
+        grading: f64,
     },
     /// The Kingery–Bulmash fits (ARBRL-TR-02555, 1984) of a spherical
     /// free-air burst of TNT: the peak incident overpressure, the
@@ -646,6 +663,28 @@ fn print_exact(command: ExactCommand) -> Result<()> {
             summary,
         } => {
             print::kingery_bulmash(out, &FreeAirBlast::new(mass, distance)?, summary)?;
+        }
+        ExactCommand::SameModel {
+            scene,
+            charge_zones,
+            grading,
+        } => {
+            let loaded = simulation::load_scene(&scene)?;
+            let zoning = Zoning {
+                charge_zones,
+                grading,
+            };
+            let records = same_model_records(&loaded, zoning)
+                .with_context(|| format!("{}: the same-model run", scene.display()))?;
+            let gauges: Vec<GaugeSummary> = records.iter().map(GaugeSummary::of).collect();
+            let errors = match &loaded.kingery_bulmash {
+                Some(charge) => fit_errors(charge, &gauges),
+                None => Vec::new(),
+            };
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&figures_json(&gauges, &errors))?
+            );
         }
         ExactCommand::Cj { explosive } => {
             print::cj(out, &TaylorWave::new(&explosive.jwl(), explosive.e0)?)?;
