@@ -30,6 +30,10 @@ const COURANT: f64 = 0.4;
 const GROWTH: f64 = 1.2;
 /// The most steps a run may take before it reports a stall.
 const MAX_STEPS: usize = 20_000_000;
+/// The most readings a gauge keeps: one every end / `MAX_READINGS` at
+/// most (1.25 µs over the free-air run, a tenth of the shortest rise it
+/// reads), not one per step, whose millions would fill the memory.
+const MAX_READINGS: f64 = 100_000.0;
 
 /// How a zone's pressure and sound speed follow from (ρ, e).
 #[derive(Clone, Debug)]
@@ -162,11 +166,6 @@ impl<'a> LagrangianLine<'a> {
         internal + kinetic
     }
 
-    /// The time the line has reached.
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
     /// The zones' centres and (ρ, v, p).
     pub fn profile(&self) -> Vec<(f64, [f64; 3])> {
         (0..self.m.len())
@@ -255,12 +254,12 @@ impl<'a> LagrangianLine<'a> {
         }
     }
 
-    /// Runs to `end`; what a gauge at each of `radii` read at the start and
-    /// after every step.
+    /// Runs to `end`; what a gauge at each of `radii` read at the start,
+    /// then after a step at most every end / `MAX_READINGS`, and at the end.
     pub fn run(&mut self, end: f64, radii: &[f64]) -> Result<Vec<Vec<Reading>>, LagrangianError> {
         let mut readings: Vec<Vec<Reading>> =
             radii.iter().map(|&r| vec![self.reading(r)]).collect();
-        let mut steps = 0;
+        let (mut steps, mut next_reading) = (0, 0.0);
         while self.time < end {
             if steps == MAX_STEPS {
                 return Err(LagrangianError::Stalled {
@@ -270,10 +269,13 @@ impl<'a> LagrangianLine<'a> {
             }
             let dt = self.next_step().min(end - self.time);
             self.step(dt)?;
-            for (gauge, &radius) in readings.iter_mut().zip(radii) {
-                gauge.push(self.reading(radius));
-            }
             steps += 1;
+            if self.time >= next_reading || self.time >= end {
+                for (gauge, &radius) in readings.iter_mut().zip(radii) {
+                    gauge.push(self.reading(radius));
+                }
+                next_reading = self.time + end / MAX_READINGS;
+            }
         }
         Ok(readings)
     }
