@@ -30,9 +30,11 @@ const COURANT: f64 = 0.4;
 const GROWTH: f64 = 1.2;
 /// The most steps a run may take before it reports a stall.
 const MAX_STEPS: usize = 20_000_000;
-/// The most readings a gauge keeps: one every end / `MAX_READINGS` at
-/// most (1.25 µs over the free-air run, a tenth of the shortest rise it
-/// reads), not one per step, whose millions would fill the memory.
+/// A gauge keeps a step's reading where its pressure moved by more than
+/// this fraction since the last one kept, or where end / `MAX_READINGS`
+/// passed since: every step of a shock's rise, few of the millions of steps
+/// elsewhere, which would fill the memory.
+const PRESSURE_STEP: f64 = 1e-3;
 const MAX_READINGS: f64 = 100_000.0;
 
 /// How a zone's pressure and sound speed follow from (ρ, e).
@@ -255,11 +257,11 @@ impl<'a> LagrangianLine<'a> {
     }
 
     /// Runs to `end`; what a gauge at each of `radii` read at the start,
-    /// then after a step at most every end / `MAX_READINGS`, and at the end.
+    /// then after the steps `PRESSURE_STEP` keeps, and at the end.
     pub fn run(&mut self, end: f64, radii: &[f64]) -> Result<Vec<Vec<Reading>>, LagrangianError> {
         let mut readings: Vec<Vec<Reading>> =
             radii.iter().map(|&r| vec![self.reading(r)]).collect();
-        let (mut steps, mut next_reading) = (0, 0.0);
+        let mut steps = 0;
         while self.time < end {
             if steps == MAX_STEPS {
                 return Err(LagrangianError::Stalled {
@@ -270,11 +272,15 @@ impl<'a> LagrangianLine<'a> {
             let dt = self.next_step().min(end - self.time);
             self.step(dt)?;
             steps += 1;
-            if self.time >= next_reading || self.time >= end {
-                for (gauge, &radius) in readings.iter_mut().zip(radii) {
-                    gauge.push(self.reading(radius));
+            for (gauge, &radius) in readings.iter_mut().zip(radii) {
+                let reading = self.reading(radius);
+                let last = gauge.last().expect("the start's reading");
+                if (reading.p - last.p).abs() > PRESSURE_STEP * last.p.abs()
+                    || reading.t >= last.t + end / MAX_READINGS
+                    || reading.t >= end
+                {
+                    gauge.push(reading);
                 }
-                next_reading = self.time + end / MAX_READINGS;
             }
         }
         Ok(readings)
