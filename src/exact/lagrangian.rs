@@ -6,12 +6,11 @@
 //! 21, 232, 1950): velocities at the nodes, density, energy and pressure in
 //! the zones between them, each zone's mass fixed. The artificial viscosity
 //! is quadratic and linear in the zone's compression (Wilkins, J. Comput.
-//! Phys. 36, 281, 1980), and the energy equation is centred in time by a
-//! predictor–corrector. In spherical and cylindrical symmetry a zone's
-//! volume is the shell's (r^k / k per unit solid angle, k = 3 or 2) and the
-//! pressure pushes a node through its area r^(k−1). The energy update is not
-//! the compatible one, so the total energy drifts (about 3e-3 over a
-//! spherical blast, tested). Both ends are walls (the centre is one). A
+//! Phys. 36, 281, 1980). The step is the compatible predictor–corrector of
+//! Caramana et al. (1998), so the total energy is kept to round-off
+//! (tested). In spherical and cylindrical symmetry a zone's volume is the
+//! shell's (r^k / k per unit solid angle, k = 3 or 2) and the pressure
+//! pushes a node through its area r^(k−1). Both ends are walls (the centre is one). A
 //! gauge reads the pressure and density of the zone that holds its radius
 //! at every step.
 
@@ -156,7 +155,7 @@ impl<'a> LagrangianLine<'a> {
         (self.r[zone + 1].powi(k) - self.r[zone].powi(k)) / k as f64
     }
 
-    /// The total energy: internal and kinetic (nodes at their half-step velocity).
+    /// The total energy: internal and kinetic.
     pub fn energy(&self) -> f64 {
         let internal: f64 = self.m.iter().zip(&self.e).map(|(m, e)| m * e).sum();
         let kinetic: f64 = self
@@ -197,30 +196,62 @@ impl<'a> LagrangianLine<'a> {
         }
     }
 
-    /// One step of `dt`.
+    /// A node's area, r^(k−1) per unit solid angle, at radius `r`.
+    fn area(&self, r: f64) -> f64 {
+        r.powi(self.k - 1)
+    }
+
+    /// The viscous pressure of zone i at density `rho` as its nodes move at `u`.
+    fn viscous_pressure(&self, i: usize, rho: f64, u: &[f64]) -> f64 {
+        let squeeze = (u[i] - u[i + 1]).max(0.0);
+        rho * squeeze * (QUADRATIC * QUADRATIC * squeeze + LINEAR * self.c[i])
+    }
+
+    /// One step of `dt`, the compatible predictor–corrector of Caramana,
+    /// Burton, Shashkov & Whalen (J. Comput. Phys. 146, 227, 1998): the
+    /// forces at the half step move the nodes, and each zone's energy
+    /// changes by exactly the work its forces do on its nodes at the mean
+    /// of their old and new velocities, so that the internal energy gains
+    /// what the kinetic loses, to round-off.
     fn step(&mut self, dt: f64) -> Result<(), LagrangianError> {
         let zones = self.m.len();
-        // The nodes' kick over the time between the previous step's middle
-        // and this one's (both walls at rest).
-        let kick = 0.5 * (self.dt + dt);
-        for j in 1..zones {
-            let push = self.p[j] + self.q[j] - self.p[j - 1] - self.q[j - 1];
-            self.u[j] -= kick * self.r[j].powi(self.k - 1) * push / self.node_mass[j];
+        // The predictor: positions and states at the half step.
+        let r_half: Vec<f64> = self
+            .r
+            .iter()
+            .zip(&self.u)
+            .map(|(r, u)| r + 0.5 * dt * u)
+            .collect();
+        let mut pressure_half = Vec::with_capacity(zones);
+        for i in 0..zones {
+            let volume = (r_half[i + 1].powi(self.k) - r_half[i].powi(self.k)) / self.k as f64;
+            let rho = self.m[i] / volume;
+            let e = self.e[i] - (self.p[i] + self.q[i]) * (volume - self.volume(i)) / self.m[i];
+            let q = self.viscous_pressure(i, 0.5 * (self.rho[i] + rho), &self.u);
+            pressure_half.push(self.state(i, rho, e).p + q);
+            self.q[i] = q;
         }
-        let old_volume: Vec<f64> = (0..zones).map(|i| self.volume(i)).collect();
-        for (r, u) in self.r.iter_mut().zip(&self.u) {
+        // The corrector: the nodes kicked by the half step's forces (both
+        // walls at rest), then the zones' work at the mean velocities.
+        let old_u = self.u.clone();
+        for j in 1..zones {
+            let push = pressure_half[j] - pressure_half[j - 1];
+            self.u[j] -= dt * self.area(r_half[j]) * push / self.node_mass[j];
+        }
+        let mean_u: Vec<f64> = old_u
+            .iter()
+            .zip(&self.u)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect();
+        for (r, u) in self.r.iter_mut().zip(&mean_u) {
             *r += dt * u;
         }
-        for (i, old_volume) in old_volume.into_iter().enumerate() {
+        for i in 0..zones {
             let volume = self.volume(i);
             let rho = self.m[i] / volume;
-            let squeeze = (self.u[i] - self.u[i + 1]).max(0.0);
-            let rho_mid = 0.5 * (self.rho[i] + rho);
-            self.q[i] = rho_mid * squeeze * (QUADRATIC * QUADRATIC * squeeze + LINEAR * self.c[i]);
-            let work = (volume - old_volume) / self.m[i];
-            let predicted = self.e[i] - (self.p[i] + self.q[i]) * work;
-            let p_predicted = self.state(i, rho, predicted).p;
-            let e = self.e[i] - (0.5 * (self.p[i] + p_predicted) + self.q[i]) * work;
+            let work = pressure_half[i]
+                * (self.area(r_half[i + 1]) * mean_u[i + 1] - self.area(r_half[i]) * mean_u[i]);
+            let e = self.e[i] - dt * work / self.m[i];
             let out = self.state(i, rho, e);
             if !(volume > 0.0 && out.p.is_finite() && out.c.is_finite() && e.is_finite()) {
                 return Err(LagrangianError::Unphysical {
@@ -445,7 +476,7 @@ mod tests {
         let (fine, energy) = sod(800);
         assert!(fine < 4e-3, "L1(ρ) {fine:e} at 800 zones");
         assert!(coarse / fine > 2.0, "L1(ρ) {coarse:e} → {fine:e}");
-        assert!(energy.abs() < 1e-3, "energy change {energy:e}");
+        assert!(energy.abs() < 1e-12, "energy change {energy:e}");
     }
 
     /// A spherical blast: hot gas in the inner tenth of a sphere of cold gas.
@@ -468,7 +499,8 @@ mod tests {
         let energy = line.energy();
         let readings = line.run(0.2, &[0.5]).unwrap();
         let drift = (line.energy() - energy) / energy;
-        assert!(drift.abs() < 5e-3, "energy change {drift:e}");
+        // compatible: the energy is kept to round-off
+        assert!(drift.abs() < 1e-12, "energy change {drift:e}");
         // The shock has passed r = 0.5: the gauge saw its pressure rise.
         let peak = readings[0].iter().map(|s| s.p).fold(0.0, f64::max);
         assert!(peak > 1.0, "peak {peak} at r = 0.5");
