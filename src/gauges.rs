@@ -518,36 +518,79 @@ fn empty_records(gauges: &[crate::scene::Gauge]) -> Vec<Record> {
         .collect()
 }
 
-/// The scene's gauges as the same model records them on a Lagrangian line
-/// (`exact::lagrangian`), as records of the gauges' names and positions.
-pub fn same_model_records(scene: &Scene, zoning: Zoning) -> Result<Vec<Record>, SameModelError> {
-    let readings = same_model_readings(scene, zoning)?;
-    Ok(scene
-        .gauges
-        .iter()
-        .zip(readings)
-        .map(|(gauge, readings)| Record {
-            name: gauge.name.clone(),
-            position: gauge.position.clone(),
-            samples: readings
-                .iter()
-                .map(|r| Sample {
-                    t: r.t,
-                    rho: r.rho,
-                    p: r.p,
-                    v: vec![r.v],
-                })
-                .collect(),
-        })
-        .collect())
+/// The same model on a Lagrangian line (`exact::lagrangian`) at the scene's
+/// gauges: each gauge's figures, read off its record as the particles'
+/// are, their errors against the Kingery–Bulmash fits where the scene
+/// names a charge, and the line's energy error.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SameModelFigures {
+    pub zoning: Zoning,
+    pub gauges: Vec<GaugeSummary>,
+    pub fit_errors: Vec<(String, f64)>,
+    pub energy_error: f64,
 }
 
-/// The gauges' blast figures, and `<figure>_error_<gauge>` against the
-/// Kingery–Bulmash fits where the scene compares with them, as JSON.
-pub fn figures_json(gauges: &[GaugeSummary], fit_errors: &[(String, f64)]) -> serde_json::Value {
+impl SameModelFigures {
+    /// Runs the scene's same model at the zoning.
+    pub fn of(scene: &Scene, zoning: Zoning) -> Result<Self, SameModelError> {
+        let run = same_model_readings(scene, zoning)?;
+        let gauges: Vec<GaugeSummary> = scene
+            .gauges
+            .iter()
+            .zip(&run.readings)
+            .map(|(gauge, readings)| {
+                GaugeSummary::of(&Record {
+                    name: gauge.name.clone(),
+                    position: gauge.position.clone(),
+                    samples: readings
+                        .iter()
+                        .map(|r| Sample {
+                            t: r.t,
+                            rho: r.rho,
+                            p: r.p,
+                            v: vec![r.v],
+                        })
+                        .collect(),
+                })
+            })
+            .collect();
+        let fit_errors = match &scene.kingery_bulmash {
+            Some(charge) => fit_errors(charge, &gauges),
+            None => Vec::new(),
+        };
+        Ok(Self {
+            zoning,
+            gauges,
+            fit_errors,
+            energy_error: run.energy_error,
+        })
+    }
+
+    /// Its error against the fit of `figure` at `gauge`, if compared.
+    pub fn fit_error(&self, figure: &str, gauge: &str) -> Option<f64> {
+        let name = format!("{figure}_error_{gauge}");
+        self.fit_errors
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, e)| *e)
+    }
+}
+
+/// The gauges' blast figures, `<figure>_error_<gauge>` against the
+/// Kingery–Bulmash fits where the scene compares with them, and the
+/// energy error of the run that read them, as JSON.
+pub fn figures_json(
+    gauges: &[GaugeSummary],
+    fit_errors: &[(String, f64)],
+    energy_error: f64,
+) -> serde_json::Value {
     let errors: serde_json::Map<String, serde_json::Value> = fit_errors
         .iter()
         .map(|(name, value)| (name.clone(), serde_json::json!(value)))
         .collect();
-    serde_json::json!({ "gauges": gauges, "kingery_bulmash_errors": errors })
+    serde_json::json!({
+        "gauges": gauges,
+        "kingery_bulmash_errors": errors,
+        "energy_error": energy_error,
+    })
 }

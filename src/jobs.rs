@@ -5,6 +5,8 @@
 //! progress; what a job does is here.
 
 use crate::bench::{self, BenchError, Performance};
+use crate::exact::lagrangian::SameModelError;
+use crate::gauges::SameModelFigures;
 use crate::io::{self, WriteError};
 use crate::report::page::{self, Published, Section, SummaryRow};
 use crate::report::ReportError;
@@ -37,6 +39,14 @@ pub enum JobError {
     /// The performance could not be measured.
     #[error(transparent)]
     Bench(#[from] BenchError),
+    /// A study's same model could not be run on its Lagrangian line.
+    #[error("study `{study}`: the same-model run: {cause}")]
+    SameModel {
+        /// The study.
+        study: String,
+        /// Why.
+        cause: SameModelError,
+    },
     /// A folder of study files could not be listed.
     #[error("{folder}/: cannot list the study files: {cause}")]
     Folder {
@@ -101,9 +111,26 @@ pub fn sweep(study: &Study, options: &JobOptions) -> Result<(StudyOutcome, Publi
         vtk: options.vtk,
         progress: options.progress,
     };
-    let outcome = study::sweep(study, &sweep)?;
+    let mut outcome = study::sweep(study, &sweep)?;
+    outcome.same_model = same_model(study, options.tier)?;
     let published = page::publish(&sweep.out, study, &outcome, options.revision)?;
     Ok((outcome, published))
+}
+
+/// The same model's figures on a Lagrangian line, where the study asks for
+/// them, from its first variant's scene at the tier (seconds: a reference
+/// for the report, not a case, so the gate's sweep does not run it).
+fn same_model(study: &Study, tier: Tier) -> Result<Option<SameModelFigures>, JobError> {
+    let Some(spec) = study.spec.same_model else {
+        return Ok(None);
+    };
+    let scene = study.variants[0].scene_at(tier);
+    SameModelFigures::of(scene, spec.zoning())
+        .map(Some)
+        .map_err(|cause| JobError::SameModel {
+            study: study.spec.name.clone(),
+            cause,
+        })
 }
 
 /// What the main job did: each study's outcome and how it was published.
@@ -187,7 +214,8 @@ pub fn rebuild(
             progress: &|_| {},
         };
         match study::report(study, &options) {
-            Ok(outcome) => {
+            Ok(mut outcome) => {
+                outcome.same_model = same_model(study, tier)?;
                 page::publish(&options.out, study, &outcome, revision)?;
                 outcomes.push(outcome);
             }

@@ -339,37 +339,65 @@ pub enum SameModelError {
     /// The scene is not one the Lagrangian line solves.
     #[error("{0}")]
     Unsuited(String),
-    /// The zoning is out of range.
-    #[error("the zoning's {0}")]
-    Zoning(String),
+    /// The zoning's `key` (`charge_zones` or `grading`) is out of range.
+    #[error("the zoning's {key} {reason}")]
+    Zoning { key: &'static str, reason: String },
     /// The line could not be advanced.
     #[error(transparent)]
     Run(#[from] LagrangianError),
 }
 
-/// The scene's gauges (in its order) as the same model on a Lagrangian line reads them,
+/// What the same model on a Lagrangian line read: each of the scene's
+/// gauges' readings (in its order), and the line's relative change of
+/// total energy over the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SameModelRun {
+    pub readings: Vec<Vec<Reading>>,
+    pub energy_error: f64,
+}
+
+/// The scene's gauges as the same model on a Lagrangian line reads them,
 /// from the scene's regions at rest with each explosive detonated at once
 /// at constant volume (its products at the region's ρ and e): a 1D scene
 /// whose outer end is a wall, its regions boxes of one material each.
-pub fn same_model_readings(
+pub fn same_model_readings(scene: &Scene, zoning: Zoning) -> Result<SameModelRun, SameModelError> {
+    let (materials, lower, zones) = line_zones(scene, zoning)?;
+    let mut line = LagrangianLine::new(&materials, scene.geometry.exponent(), lower, &zones);
+    let radii: Vec<f64> = scene.gauges.iter().map(|g| g.position[0]).collect();
+    let energy = line.energy();
+    let readings = line.run(scene.end_time, &radii)?;
+    Ok(SameModelRun {
+        readings,
+        energy_error: (line.energy() - energy) / energy,
+    })
+}
+
+/// Whether the scene has a same-model solution at the zoning (what
+/// `same_model_readings` refuses, found without running the line).
+pub fn check_same_model(scene: &Scene, zoning: Zoning) -> Result<(), SameModelError> {
+    line_zones(scene, zoning).map(|_| ())
+}
+
+/// The scene's materials, the line's lower end and its zones at the zoning.
+fn line_zones(
     scene: &Scene,
     zoning: Zoning,
-) -> Result<Vec<Vec<Reading>>, SameModelError> {
+) -> Result<(Materials, f64, Vec<ZoneStart>), SameModelError> {
     let unsuited = |why: &str| Err(SameModelError::Unsuited(why.to_string()));
     if scene.dim != 1 || scene.domain.boundary[0] != Boundary::Wall {
         return unsuited("the Lagrangian line needs a 1D scene between walls");
     }
     if zoning.charge_zones < 4 {
-        return Err(SameModelError::Zoning(format!(
-            "charge_zones must be at least 4 (got {})",
-            zoning.charge_zones
-        )));
+        return Err(SameModelError::Zoning {
+            key: "charge_zones",
+            reason: format!("must be at least 4 (got {})", zoning.charge_zones),
+        });
     }
     if !(1.0..=MAX_GRADING).contains(&zoning.grading) {
-        return Err(SameModelError::Zoning(format!(
-            "grading must lie in [1, {MAX_GRADING}] (got {})",
-            zoning.grading
-        )));
+        return Err(SameModelError::Zoning {
+            key: "grading",
+            reason: format!("must lie in [1, {MAX_GRADING}] (got {})", zoning.grading),
+        });
     }
     let materials = scene.materials();
     let mut regions: Vec<&Region> = scene.regions.iter().collect();
@@ -396,9 +424,12 @@ pub fn same_model_readings(
         let mut inner = lower;
         while inner < upper {
             if zones.len() == MAX_ZONES {
-                return Err(SameModelError::Zoning(format!(
-                    "needs more than {MAX_ZONES} zones to reach {upper}"
-                )));
+                return Err(SameModelError::Zoning {
+                    key: "charge_zones",
+                    reason: format!(
+                        "with this grading needs more than {MAX_ZONES} zones to reach {upper}"
+                    ),
+                });
             }
             // A sliver left at the face joins this zone.
             let outer = if upper - (inner + width) < 0.5 * width {
@@ -417,9 +448,7 @@ pub fn same_model_readings(
         }
     }
     let lower = regions[0].lower[0];
-    let mut line = LagrangianLine::new(&materials, scene.geometry.exponent(), lower, &zones);
-    let radii: Vec<f64> = scene.gauges.iter().map(|g| g.position[0]).collect();
-    Ok(line.run(scene.end_time, &radii)?)
+    Ok((materials, lower, zones))
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 use super::plots::{self, GaugeTrace, PlotError};
 use super::tables::{gate_verdict, phase_table, variant_cases, variant_names};
 use super::{PlotLabel, Series};
-use crate::gauges::{fit_at, fit_values, FIT_FIGURES};
+use crate::gauges::{fit_at, fit_values, GaugeSummary, FIT_FIGURES};
 use crate::scene::KingeryBulmash;
 use crate::study::{CaseResult, StudyOutcome};
 use std::fmt::Write;
@@ -161,7 +161,8 @@ fn fit_figures(page: &mut String, name: &str, charge: &KingeryBulmash) {
 }
 
 /// Per case and gauge: its distance, then each figure with its error
-/// against the fit where the run compared them (`gauges::fit_errors`).
+/// against the fit where the run compared them (`gauges::fit_errors`);
+/// then the same model's, where the harness ran it.
 fn gauge_table(page: &mut String, outcome: &StudyOutcome) {
     let _ = writeln!(
         page,
@@ -169,34 +170,75 @@ fn gauge_table(page: &mut String, outcome: &StudyOutcome) {
          arrival (error) | duration (error) |\n|---|---:|---|---:|---:|---:|---:|---:|"
     );
     for case in &outcome.cases {
-        for gauge in &case.summary.gauges {
-            let _ = write!(
-                page,
-                "| {} N={} | {:.1e} | {} | {:.3} |",
-                case.variant,
-                case.summary.particles,
-                case.summary.energy_error,
-                gauge.name,
-                gauge.distance(),
-            );
-            for (value, figure) in gauge.fit_figures().into_iter().zip(FIT_FIGURES) {
-                let error = case
-                    .summary
+        let summary = &case.summary;
+        let label = format!("{} N={}", case.variant, summary.particles);
+        gauge_rows(
+            page,
+            &label,
+            summary.energy_error,
+            &summary.gauges,
+            |figure, gauge| {
+                summary
                     .figures
-                    .get(&format!("{figure}_error_{}", gauge.name));
-                let _ = match (value, error) {
-                    (Some(v), Some(e)) => write!(page, " {v:.4e} ({:+.1} %) |", 100.0 * e),
-                    (Some(v), None) => write!(page, " {v:.4e} |"),
-                    (None, _) => write!(page, " not reached by the end |"),
-                };
-            }
-            let _ = writeln!(page);
-        }
+                    .get(&format!("{figure}_error_{gauge}"))
+                    .copied()
+            },
+        );
+    }
+    if let Some(same) = &outcome.same_model {
+        let zoning = same.zoning;
+        let label = format!(
+            "same model, {} zones across, q = {}",
+            zoning.charge_zones, zoning.grading
+        );
+        gauge_rows(
+            page,
+            &label,
+            same.energy_error,
+            &same.gauges,
+            |figure, gauge| same.fit_error(figure, gauge),
+        );
     }
     let _ = writeln!(
         page,
-        "\nR in m, the peak in Pa, the impulse in Pa·s, the times in s (SI scenes).\n"
+        "\nR in m, the peak in Pa, the impulse in Pa·s, the times in s (SI scenes).{}\n",
+        match outcome.same_model {
+            Some(_) =>
+                " The same model is the scene's on a Lagrangian line \
+                        (`exact/lagrangian.rs`: its materials and regions, each explosive \
+                        detonated at once at constant volume), none of the particles' \
+                        numerics: what it misses of the fits is the model's, the rest \
+                        the particles'.",
+            None => "",
+        }
     );
+}
+
+/// One row per gauge: `label`, the run's energy error, the gauge's distance
+/// and each figure with its error against the fit (`error(figure, gauge)`).
+fn gauge_rows(
+    page: &mut String,
+    label: &str,
+    energy_error: f64,
+    gauges: &[GaugeSummary],
+    error: impl Fn(&str, &str) -> Option<f64>,
+) {
+    for gauge in gauges {
+        let _ = write!(
+            page,
+            "| {label} | {energy_error:.1e} | {} | {:.3} |",
+            gauge.name,
+            gauge.distance(),
+        );
+        for (value, figure) in gauge.fit_figures().into_iter().zip(FIT_FIGURES) {
+            let _ = match (value, error(figure, &gauge.name)) {
+                (Some(v), Some(e)) => write!(page, " {v:.4e} ({:+.1} %) |", 100.0 * e),
+                (Some(v), None) => write!(page, " {v:.4e} |"),
+                (None, _) => write!(page, " not reached by the end |"),
+            };
+        }
+        let _ = writeln!(page);
+    }
 }
 
 /// How much each gauge's peak moved between each variant's two finest cases.

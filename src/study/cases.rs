@@ -327,6 +327,7 @@ fn assemble(
         peaks,
         charge: reference_scene.kingery_bulmash.clone(),
         largest_gauges,
+        same_model: None,
     };
     Ok(outcome)
 }

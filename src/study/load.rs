@@ -4,6 +4,7 @@
 use super::spec::{Axis, Point, StudySpec, Tier, VariantSpec};
 use super::{Quantity, Study, StudyError, Variant};
 use crate::effects::kinetics::check_tolerance;
+use crate::exact::lagrangian::{check_same_model, SameModelError};
 use crate::scene::{check_name, Scene};
 use crate::simulation::{self};
 use std::collections::BTreeMap;
@@ -386,6 +387,12 @@ fn variants(spec: &StudySpec, path: &Path) -> Result<Vec<Variant>, (String, Stri
 /// kinetics to sweep the tolerance of, and the variants its
 /// substep bounds name.
 fn validate_variants(spec: &StudySpec, variants: &[Variant]) -> Result<(), (String, String)> {
+    if let (Some(same_model), Some(first)) = (spec.same_model, variants.first()) {
+        check_same_model(&first.scene, same_model.zoning()).map_err(|error| match error {
+            SameModelError::Zoning { key, reason } => (format!("same_model.{key}"), reason),
+            other => ("same_model".to_string(), other.to_string()),
+        })?;
+    }
     for v in variants {
         let (exact, gauges) = (v.scene.exact.is_some(), !v.scene.gauges.is_empty());
         if spec.quantities.is_empty() && !gauges {

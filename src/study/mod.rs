@@ -276,6 +276,9 @@ pub struct StudyOutcome {
     pub charge: Option<crate::scene::KingeryBulmash>,
     /// The largest case's gauge records (empty without gauges).
     pub largest_gauges: Vec<crate::gauges::Record>,
+    /// The same model's figures on a Lagrangian line, where the study asks
+    /// for them (`same_model`) and the harness ran it (a sweep leaves it out).
+    pub same_model: Option<crate::gauges::SameModelFigures>,
 }
 
 impl Study {

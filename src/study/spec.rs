@@ -1,6 +1,7 @@
 //! The study file's types: what it sweeps, its variants, its gate.
 
 use super::Quantity;
+use crate::exact::lagrangian::Zoning;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -69,6 +70,30 @@ pub struct StudySpec {
     /// reference line beside the variants' in the L1 against N plot.
     #[serde(default)]
     pub peer_errors: Vec<PeerErrors>,
+    /// The same model on a Lagrangian line beside the particles, in a study
+    /// of gauges: its figures and their errors in the report's section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub same_model: Option<SameModelSpec>,
+}
+
+/// `same_model`: the Lagrangian line's zoning (`exact::lagrangian::Zoning`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SameModelSpec {
+    /// Equal zones across the innermost region.
+    pub charge_zones: usize,
+    /// Each zone's width over the one inside it.
+    pub grading: f64,
+}
+
+impl SameModelSpec {
+    /// The zoning it names.
+    pub fn zoning(self) -> Zoning {
+        Zoning {
+            charge_zones: self.charge_zones,
+            grading: self.grading,
+        }
+    }
 }
 
 /// `[scan]`: a dotted scene key and the values each variant runs it at.

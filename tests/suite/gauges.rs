@@ -363,3 +363,46 @@ fn a_long_record_is_thinned_to_each_bins_extremes_in_time_order() {
     let all = gauges::thinned(&short.samples, |s| s.t, |s| s.p, 100);
     assert_eq!(all, (0..short.samples.len()).collect::<Vec<_>>());
 }
+
+/// A study of Sod's gauges with the same model beside the particles: its
+/// section shows a row per gauge of the Lagrangian line's figures, with
+/// its energy kept to round-off, and the gauge the shock reaches close to
+/// the particles' peak (the exact jump, within 5 % for both).
+#[test]
+fn a_gauge_study_shows_the_same_model_beside_the_particles() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("sod.toml"), sod_with_gauges()).unwrap();
+    let study = dir.path().join("sod_gauges.study.toml");
+    std::fs::write(
+        &study,
+        "name = \"sod_gauges\"\ntitle = \"Sod's gauges\"\nscene = \"sod.toml\"\n\
+         counts = [200, 400]\nquick_counts = [200, 400]\nquantities = []\n\
+         same_model = { charge_zones = 100, grading = 1.0 }\n\n[gate]\nmax_energy_error = 1e-3\n",
+    )
+    .unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args(["sweep", study.to_str().unwrap(), "--quick", "--no-vtk"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{status:?}");
+    let section: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("reports/sod_gauges/section.json")).unwrap(),
+    )
+    .unwrap();
+    let markdown = section["markdown"].as_str().unwrap();
+    let rows: Vec<&str> = markdown
+        .lines()
+        .filter(|l| l.starts_with("| same model, 100 zones across, q = 1 |"))
+        .collect();
+    assert_eq!(rows.len(), 2, "{markdown}");
+    let cells: Vec<&str> = rows[0].split('|').map(str::trim).collect();
+    let energy: f64 = cells[2].parse().unwrap();
+    assert!(energy.abs() < 1e-12, "{}", rows[0]);
+    assert_eq!(cells[3], "right");
+    let (left, right) = common::sod_states();
+    let exact = RiemannProblem::new(left, right, 1.4, 0.0).unwrap().star().p - 0.1;
+    let peak: f64 = cells[5].parse().unwrap();
+    assert!((peak / exact - 1.0).abs() < 0.05, "{peak} against {exact}");
+    assert!(rows[1].contains("| left |") && rows[1].contains("not reached by the end"));
+}

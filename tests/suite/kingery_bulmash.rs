@@ -91,7 +91,7 @@ fn outside_the_fits_nothing_is_extrapolated() {
 /// them on a Lagrangian line of `charge_zones` zones across the charge.
 fn same_model_peaks(charge_zones: usize, grading: f64) -> Vec<(String, f64, f64)> {
     use blastsph::exact::lagrangian::Zoning;
-    use blastsph::gauges::{same_model_records, GaugeSummary};
+    use blastsph::gauges::SameModelFigures;
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/free_air.toml");
     let mut scene = blastsph::simulation::load_scene(&file).unwrap();
     scene.end_time = 0.006;
@@ -99,10 +99,16 @@ fn same_model_peaks(charge_zones: usize, grading: f64) -> Vec<(String, f64, f64)
         charge_zones,
         grading,
     };
-    same_model_records(&scene, zoning)
-        .unwrap()
+    let figures = SameModelFigures::of(&scene, zoning).unwrap();
+    // compatible: the energy is kept to round-off
+    assert!(
+        figures.energy_error.abs() < 1e-12,
+        "{}",
+        figures.energy_error
+    );
+    figures
+        .gauges
         .iter()
-        .map(GaugeSummary::of)
         .filter_map(|g| Some((g.name.clone(), g.distance(), g.peak_overpressure?)))
         .collect()
 }

@@ -17,7 +17,7 @@ use blastsph::exact::riemann::Primitive;
 use blastsph::exact::riemann_eos::{EosRiemannProblem, Fluid};
 use blastsph::exact::sedov::{Geometry, SedovSolution};
 use blastsph::exact::znd::{ZndProblem, ZndSolution};
-use blastsph::gauges::{figures_json, fit_errors, same_model_records, GaugeSummary};
+use blastsph::gauges::{figures_json, SameModelFigures};
 use blastsph::io;
 use blastsph::jobs::{self, JobOptions};
 use blastsph::materials::{IdealGas, Jwl};
@@ -674,17 +674,10 @@ fn print_exact(command: ExactCommand) -> Result<()> {
                 charge_zones,
                 grading,
             };
-            let records = same_model_records(&loaded, zoning)
+            let figures = SameModelFigures::of(&loaded, zoning)
                 .with_context(|| format!("{}: the same-model run", scene.display()))?;
-            let gauges: Vec<GaugeSummary> = records.iter().map(GaugeSummary::of).collect();
-            let errors = match &loaded.kingery_bulmash {
-                Some(charge) => fit_errors(charge, &gauges),
-                None => Vec::new(),
-            };
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&figures_json(&gauges, &errors))?
-            );
+            let json = figures_json(&figures.gauges, &figures.fit_errors, figures.energy_error);
+            println!("{}", serde_json::to_string_pretty(&json)?);
         }
         ExactCommand::Cj { explosive } => {
             print::cj(out, &TaylorWave::new(&explosive.jwl(), explosive.e0)?)?;
