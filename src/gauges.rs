@@ -29,6 +29,7 @@ use crate::particles::Particles;
 use crate::scene::{KingeryBulmash, Scene};
 use crate::space::Vector;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// One sample of a gauge.
 #[derive(Clone, Debug, PartialEq)]
@@ -526,7 +527,9 @@ fn empty_records(gauges: &[crate::scene::Gauge]) -> Vec<Record> {
 pub struct SameModelFigures {
     pub zoning: Zoning,
     pub gauges: Vec<GaugeSummary>,
-    pub fit_errors: Vec<(String, f64)>,
+    /// `<figure>_error_<gauge>`, as a run's summary names them.
+    pub fit_errors: BTreeMap<String, f64>,
+    /// |ΔE| / E₀ of the line over the run.
     pub energy_error: f64,
 }
 
@@ -555,8 +558,8 @@ impl SameModelFigures {
             })
             .collect();
         let fit_errors = match &scene.kingery_bulmash {
-            Some(charge) => fit_errors(charge, &gauges),
-            None => Vec::new(),
+            Some(charge) => fit_errors(charge, &gauges).into_iter().collect(),
+            None => BTreeMap::new(),
         };
         Ok(Self {
             zoning,
@@ -565,15 +568,6 @@ impl SameModelFigures {
             energy_error: run.energy_error,
         })
     }
-
-    /// Its error against the fit of `figure` at `gauge`, if compared.
-    pub fn fit_error(&self, figure: &str, gauge: &str) -> Option<f64> {
-        let name = format!("{figure}_error_{gauge}");
-        self.fit_errors
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, e)| *e)
-    }
 }
 
 /// The gauges' blast figures, `<figure>_error_<gauge>` against the
@@ -581,16 +575,12 @@ impl SameModelFigures {
 /// energy error of the run that read them, as JSON.
 pub fn figures_json(
     gauges: &[GaugeSummary],
-    fit_errors: &[(String, f64)],
+    fit_errors: &BTreeMap<String, f64>,
     energy_error: f64,
 ) -> serde_json::Value {
-    let errors: serde_json::Map<String, serde_json::Value> = fit_errors
-        .iter()
-        .map(|(name, value)| (name.clone(), serde_json::json!(value)))
-        .collect();
     serde_json::json!({
         "gauges": gauges,
-        "kingery_bulmash_errors": errors,
+        "kingery_bulmash_errors": fit_errors,
         "energy_error": energy_error,
     })
 }

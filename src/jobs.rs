@@ -40,10 +40,10 @@ pub enum JobError {
     #[error(transparent)]
     Bench(#[from] BenchError),
     /// A study's same model could not be run on its Lagrangian line.
-    #[error("study `{study}`: the same-model run: {cause}")]
+    #[error("{}: key `same_model`: the Lagrangian line: {cause}", .file.display())]
     SameModel {
-        /// The study.
-        study: String,
+        /// The study file.
+        file: PathBuf,
         /// Why.
         cause: SameModelError,
     },
@@ -55,7 +55,7 @@ pub enum JobError {
         /// Why.
         cause: std::io::Error,
     },
-    /// Some studies' cases are not finished (`report` runs nothing).
+    /// Some studies' cases are not finished (`report` runs no case).
     #[error("{}", .0.join("\n"))]
     Unfinished(Vec<String>),
 }
@@ -111,24 +111,30 @@ pub fn sweep(study: &Study, options: &JobOptions) -> Result<(StudyOutcome, Publi
         vtk: options.vtk,
         progress: options.progress,
     };
+    // the same model first: a run that fails stops before the sweep's cases
+    let same_model = same_model(study, options.tier)?;
     let mut outcome = study::sweep(study, &sweep)?;
-    outcome.same_model = same_model(study, options.tier)?;
+    outcome.same_model = same_model;
     let published = page::publish(&sweep.out, study, &outcome, options.revision)?;
     Ok((outcome, published))
 }
 
 /// The same model's figures on a Lagrangian line, where the study asks for
-/// them, from its first variant's scene at the tier (seconds: a reference
-/// for the report, not a case, so the gate's sweep does not run it).
+/// them and its folder does not keep a higher tier's section: from its
+/// first variant's scene at the tier (a reference for the report, seconds,
+/// which the gate's sweep does not run).
 fn same_model(study: &Study, tier: Tier) -> Result<Option<SameModelFigures>, JobError> {
-    let Some(spec) = study.spec.same_model else {
+    let (Some(zoning), Some(first)) = (study.spec.same_model, study.variants.first()) else {
         return Ok(None);
     };
-    let scene = study.variants[0].scene_at(tier);
-    SameModelFigures::of(scene, spec.zoning())
+    let kept = page::read_section(&study_folder(study)).is_some_and(|s| s.outranks(study, tier));
+    if kept {
+        return Ok(None);
+    }
+    SameModelFigures::of(first.scene_at(tier), zoning)
         .map(Some)
         .map_err(|cause| JobError::SameModel {
-            study: study.spec.name.clone(),
+            file: study.file.clone(),
             cause,
         })
 }
@@ -197,8 +203,9 @@ pub fn write_report(studies: &[Study], performance: Option<&Performance>) -> Res
     Ok(())
 }
 
-/// Each study assembled from its finished cases at the tier (running none)
-/// and published; names every case that is not finished.
+/// Each study assembled from its finished cases at the tier (running none;
+/// a study's same model, a reference, runs) and published; names every
+/// case that is not finished.
 pub fn rebuild(
     studies: &[Study],
     tier: Tier,

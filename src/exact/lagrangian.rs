@@ -6,17 +6,19 @@
 //! 21, 232, 1950): velocities at the nodes, density, energy and pressure in
 //! the zones between them, each zone's mass fixed. The artificial viscosity
 //! is quadratic and linear in the zone's compression (Wilkins, J. Comput.
-//! Phys. 36, 281, 1980). The step is the compatible predictor–corrector of
-//! Caramana et al. (1998), so the total energy is kept to round-off
-//! (tested). In spherical and cylindrical symmetry a zone's volume is the
-//! shell's (r^k / k per unit solid angle, k = 3 or 2) and the pressure
-//! pushes a node through its area r^(k−1). Both ends are walls (the centre is one). A
-//! gauge reads the pressure and density of the zone that holds its radius
-//! at every step.
+//! Phys. 36, 281, 1980). Each zone's energy changes by the work its forces
+//! do on its nodes (the compatible update of Caramana et al. 1998, in their
+//! predictor–corrector), so the total energy is kept to round-off (tested).
+//! In spherical and cylindrical symmetry a zone's volume is the shell's
+//! (r^k / k per unit solid angle, k = 3 or 2) and the pressure pushes a
+//! node through its area r^(k−1). Both ends are walls (the centre is one).
+//! A gauge reads the pressure and density of the zone that holds its
+//! radius, kept where they moved (`PRESSURE_STEP`).
 
 use crate::domain::Boundary;
 use crate::materials::{EosOutput, Jwl, MaterialState, Materials};
 use crate::scene::{Region, Scene};
+use serde::{Deserialize, Serialize};
 
 /// The quadratic viscosity coefficient C_Q of q = ρ (C_Q Δu)² + …: about
 /// three zones across a shock.
@@ -97,9 +99,31 @@ pub struct LagrangianLine<'a> {
     e: Vec<f64>,
     p: Vec<f64>,
     c: Vec<f64>,
-    q: Vec<f64>,
     time: f64,
     dt: f64,
+}
+
+/// The line's nodes and zones' energies after an advance (`advanced`).
+struct Advanced {
+    u: Vec<f64>,
+    r: Vec<f64>,
+    e: Vec<f64>,
+}
+
+/// The volume per unit solid angle of the shell from `inner` to `outer`, r^k / k.
+fn shell_volume(k: i32, inner: f64, outer: f64) -> f64 {
+    (power(outer, k) - power(inner, k)) / k as f64
+}
+
+/// r^n for the n ≤ 3 of the geometries, multiplied out (`powi` with a
+/// run-time n is a library call, a tenth of a free-air run).
+fn power(r: f64, n: i32) -> f64 {
+    match n {
+        0 => 1.0,
+        1 => r,
+        2 => r * r,
+        _ => r * r * r,
+    }
 }
 
 impl<'a> LagrangianLine<'a> {
@@ -108,11 +132,10 @@ impl<'a> LagrangianLine<'a> {
         let k = k as i32;
         let mut r = vec![lower];
         r.extend(zones.iter().map(|z| z.outer));
-        let volume = |a: f64, b: f64| (b.powi(k) - a.powi(k)) / k as f64;
         let m: Vec<f64> = zones
             .iter()
             .zip(r.windows(2))
-            .map(|(z, w)| z.rho * volume(w[0], w[1]))
+            .map(|(z, w)| z.rho * shell_volume(k, w[0], w[1]))
             .collect();
         let mut node_mass = vec![0.0; r.len()];
         for (i, mass) in m.iter().enumerate() {
@@ -131,7 +154,6 @@ impl<'a> LagrangianLine<'a> {
             e: zones.iter().map(|z| z.e).collect(),
             p: vec![0.0; zones.len()],
             c: vec![0.0; zones.len()],
-            q: vec![0.0; zones.len()],
             time: 0.0,
             dt: 0.0,
         };
@@ -148,11 +170,6 @@ impl<'a> LagrangianLine<'a> {
             ZoneEos::Material(id) => self.materials.evaluate(*id, &state),
             ZoneEos::Detonated(jwl) => jwl.evaluate(&state),
         }
-    }
-
-    fn volume(&self, zone: usize) -> f64 {
-        let k = self.k;
-        (self.r[zone + 1].powi(k) - self.r[zone].powi(k)) / k as f64
     }
 
     /// The total energy: internal and kinetic.
@@ -196,76 +213,79 @@ impl<'a> LagrangianLine<'a> {
         }
     }
 
-    /// A node's area, r^(k−1) per unit solid angle, at radius `r`.
-    fn area(&self, r: f64) -> f64 {
-        r.powi(self.k - 1)
-    }
-
     /// The viscous pressure of zone i at density `rho` as its nodes move at `u`.
     fn viscous_pressure(&self, i: usize, rho: f64, u: &[f64]) -> f64 {
         let squeeze = (u[i] - u[i + 1]).max(0.0);
         rho * squeeze * (QUADRATIC * QUADRATIC * squeeze + LINEAR * self.c[i])
     }
 
-    /// One step of `dt`, the compatible predictor–corrector of Caramana,
-    /// Burton, Shashkov & Whalen (J. Comput. Phys. 146, 227, 1998): the
-    /// forces at the half step move the nodes, and each zone's energy
-    /// changes by exactly the work its forces do on its nodes at the mean
-    /// of their old and new velocities, so that the internal energy gains
-    /// what the kinetic loses, to round-off.
+    /// The nodes' velocities and radii and the zones' energies after `dt`
+    /// from the step's start under the zones' pressures `pressure`, pushing
+    /// through the areas at radii `at` (both walls at rest): each zone's
+    /// energy changes by exactly the work its forces do on its two nodes at
+    /// their mean velocity, so the internal energy gains what the kinetic
+    /// loses, to round-off.
+    fn advanced(&self, pressure: &[f64], at: &[f64], dt: f64) -> Advanced {
+        let area = |j: usize| power(at[j], self.k - 1);
+        let mut u = self.u.clone();
+        for j in 1..self.m.len() {
+            u[j] -= dt * area(j) * (pressure[j] - pressure[j - 1]) / self.node_mass[j];
+        }
+        let mean: Vec<f64> = self.u.iter().zip(&u).map(|(a, b)| 0.5 * (a + b)).collect();
+        let r = self.r.iter().zip(&mean).map(|(r, u)| r + dt * u).collect();
+        let e = (0..self.m.len())
+            .map(|i| {
+                let work = pressure[i] * (area(i + 1) * mean[i + 1] - area(i) * mean[i]);
+                self.e[i] - dt * work / self.m[i]
+            })
+            .collect();
+        Advanced { u, r, e }
+    }
+
+    /// One step of `dt`: the compatible energy update of Caramana, Burton,
+    /// Shashkov & Whalen (J. Comput. Phys. 146, 227, 1998) in their
+    /// predictor–corrector. The pressures and viscous pressures at the
+    /// step's start advance the line by half a step; the pressures there
+    /// (the viscosity from the half step's velocities) advance it by the
+    /// whole step from its start.
     fn step(&mut self, dt: f64) -> Result<(), LagrangianError> {
         let zones = self.m.len();
-        // The predictor: positions and states at the half step.
-        let r_half: Vec<f64> = self
-            .r
-            .iter()
-            .zip(&self.u)
-            .map(|(r, u)| r + 0.5 * dt * u)
+        let start: Vec<f64> = (0..zones)
+            .map(|i| self.p[i] + self.viscous_pressure(i, self.rho[i], &self.u))
             .collect();
-        let mut pressure_half = Vec::with_capacity(zones);
+        let half = self.advanced(&start, &self.r, 0.5 * dt);
+        let mut middle = Vec::with_capacity(zones);
         for i in 0..zones {
-            let volume = (r_half[i + 1].powi(self.k) - r_half[i].powi(self.k)) / self.k as f64;
-            let rho = self.m[i] / volume;
-            let e = self.e[i] - (self.p[i] + self.q[i]) * (volume - self.volume(i)) / self.m[i];
-            let q = self.viscous_pressure(i, 0.5 * (self.rho[i] + rho), &self.u);
-            pressure_half.push(self.state(i, rho, e).p + q);
-            self.q[i] = q;
+            let rho = self.m[i] / shell_volume(self.k, half.r[i], half.r[i + 1]);
+            let p = self.physical(i, rho, half.e[i])?.p;
+            middle.push(p + self.viscous_pressure(i, rho, &half.u));
         }
-        // The corrector: the nodes kicked by the half step's forces (both
-        // walls at rest), then the zones' work at the mean velocities.
-        let old_u = self.u.clone();
-        for j in 1..zones {
-            let push = pressure_half[j] - pressure_half[j - 1];
-            self.u[j] -= dt * self.area(r_half[j]) * push / self.node_mass[j];
-        }
-        let mean_u: Vec<f64> = old_u
-            .iter()
-            .zip(&self.u)
-            .map(|(a, b)| 0.5 * (a + b))
-            .collect();
-        for (r, u) in self.r.iter_mut().zip(&mean_u) {
-            *r += dt * u;
-        }
+        let end = self.advanced(&middle, &half.r, dt);
         for i in 0..zones {
-            let volume = self.volume(i);
-            let rho = self.m[i] / volume;
-            let work = pressure_half[i]
-                * (self.area(r_half[i + 1]) * mean_u[i + 1] - self.area(r_half[i]) * mean_u[i]);
-            let e = self.e[i] - dt * work / self.m[i];
-            let out = self.state(i, rho, e);
-            if !(volume > 0.0 && out.p.is_finite() && out.c.is_finite() && e.is_finite()) {
-                return Err(LagrangianError::Unphysical {
-                    zone: i,
-                    time: self.time,
-                    rho,
-                    p: out.p,
-                });
-            }
-            (self.rho[i], self.e[i], self.p[i], self.c[i]) = (rho, e, out.p, out.c);
+            let rho = self.m[i] / shell_volume(self.k, end.r[i], end.r[i + 1]);
+            let out = self.physical(i, rho, end.e[i])?;
+            (self.rho[i], self.p[i], self.c[i]) = (rho, out.p, out.c);
         }
+        (self.u, self.r, self.e) = (end.u, end.r, end.e);
         self.dt = dt;
         self.time += dt;
         Ok(())
+    }
+
+    /// Zone i's EOS at (ρ, e), or why that state is not physical (a zone
+    /// turned inside out, or a state the EOS gives no finite p and c).
+    fn physical(&self, i: usize, rho: f64, e: f64) -> Result<EosOutput, LagrangianError> {
+        let out = self.state(i, rho, e);
+        if rho > 0.0 && rho.is_finite() && out.p.is_finite() && out.c.is_finite() && e.is_finite() {
+            Ok(out)
+        } else {
+            Err(LagrangianError::Unphysical {
+                zone: i,
+                time: self.time,
+                rho,
+                p: out.p,
+            })
+        }
     }
 
     /// The zone that holds radius `radius`.
@@ -321,8 +341,9 @@ impl<'a> LagrangianLine<'a> {
 /// How a scene's line is cut into zones: `charge_zones` equal zones across
 /// its innermost region, then each zone `grading` times wider than the one
 /// inside it (a region's last zone stretched or merged to end on its upper
-/// face).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// face). A study's `same_model` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Zoning {
     pub charge_zones: usize,
     pub grading: f64,
@@ -348,8 +369,8 @@ pub enum SameModelError {
 }
 
 /// What the same model on a Lagrangian line read: each of the scene's
-/// gauges' readings (in its order), and the line's relative change of
-/// total energy over the run.
+/// gauges' readings (in its order), and the line's change of total energy
+/// over the run relative to its start, |ΔE| / E₀.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SameModelRun {
     pub readings: Vec<Vec<Reading>>,
@@ -368,7 +389,7 @@ pub fn same_model_readings(scene: &Scene, zoning: Zoning) -> Result<SameModelRun
     let readings = line.run(scene.end_time, &radii)?;
     Ok(SameModelRun {
         readings,
-        energy_error: (line.energy() - energy) / energy,
+        energy_error: ((line.energy() - energy) / energy).abs(),
     })
 }
 
@@ -508,9 +529,10 @@ mod tests {
         assert!(energy.abs() < 1e-12, "energy change {energy:e}");
     }
 
-    /// A spherical blast: hot gas in the inner tenth of a sphere of cold gas.
+    /// A spherical and a cylindrical blast: hot gas in the inner tenth of
+    /// cold gas.
     #[test]
-    fn a_spherical_blast_keeps_its_energy() {
+    fn a_curved_blast_keeps_its_energy() {
         let materials = gas(1.4);
         let zones: Vec<ZoneStart> = (0..400)
             .map(|i| {
@@ -524,14 +546,16 @@ mod tests {
                 }
             })
             .collect();
-        let mut line = LagrangianLine::new(&materials, 3, 0.0, &zones);
-        let energy = line.energy();
-        let readings = line.run(0.2, &[0.5]).unwrap();
-        let drift = (line.energy() - energy) / energy;
-        // compatible: the energy is kept to round-off
-        assert!(drift.abs() < 1e-12, "energy change {drift:e}");
-        // The shock has passed r = 0.5: the gauge saw its pressure rise.
-        let peak = readings[0].iter().map(|s| s.p).fold(0.0, f64::max);
-        assert!(peak > 1.0, "peak {peak} at r = 0.5");
+        for k in [2, 3] {
+            let mut line = LagrangianLine::new(&materials, k, 0.0, &zones);
+            let energy = line.energy();
+            let readings = line.run(0.2, &[0.5]).unwrap();
+            let drift = (line.energy() - energy) / energy;
+            // compatible: the energy is kept to round-off
+            assert!(drift.abs() < 1e-12, "k = {k}: energy change {drift:e}");
+            // The shock has passed r = 0.5: the gauge saw its pressure rise.
+            let peak = readings[0].iter().map(|s| s.p).fold(0.0, f64::max);
+            assert!(peak > 1.0, "k = {k}: peak {peak} at r = 0.5");
+        }
     }
 }

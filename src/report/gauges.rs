@@ -10,6 +10,7 @@ use super::{PlotLabel, Series};
 use crate::gauges::{fit_at, fit_values, GaugeSummary, FIT_FIGURES};
 use crate::scene::KingeryBulmash;
 use crate::study::{CaseResult, StudyOutcome};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -177,12 +178,7 @@ fn gauge_table(page: &mut String, outcome: &StudyOutcome) {
             &label,
             summary.energy_error,
             &summary.gauges,
-            |figure, gauge| {
-                summary
-                    .figures
-                    .get(&format!("{figure}_error_{gauge}"))
-                    .copied()
-            },
+            &summary.figures,
         );
     }
     if let Some(same) = &outcome.same_model {
@@ -196,7 +192,7 @@ fn gauge_table(page: &mut String, outcome: &StudyOutcome) {
             &label,
             same.energy_error,
             &same.gauges,
-            |figure, gauge| same.fit_error(figure, gauge),
+            &same.fit_errors,
         );
     }
     let _ = writeln!(
@@ -215,13 +211,14 @@ fn gauge_table(page: &mut String, outcome: &StudyOutcome) {
 }
 
 /// One row per gauge: `label`, the run's energy error, the gauge's distance
-/// and each figure with its error against the fit (`error(figure, gauge)`).
+/// and each figure with its error against the fit where `figures` has it
+/// (`<figure>_error_<gauge>`).
 fn gauge_rows(
     page: &mut String,
     label: &str,
     energy_error: f64,
     gauges: &[GaugeSummary],
-    error: impl Fn(&str, &str) -> Option<f64>,
+    figures: &BTreeMap<String, f64>,
 ) {
     for gauge in gauges {
         let _ = write!(
@@ -231,7 +228,8 @@ fn gauge_rows(
             gauge.distance(),
         );
         for (value, figure) in gauge.fit_figures().into_iter().zip(FIT_FIGURES) {
-            let _ = match (value, error(figure, &gauge.name)) {
+            let error = figures.get(&format!("{figure}_error_{}", gauge.name));
+            let _ = match (value, error) {
                 (Some(v), Some(e)) => write!(page, " {v:.4e} ({:+.1} %) |", 100.0 * e),
                 (Some(v), None) => write!(page, " {v:.4e} |"),
                 (None, _) => write!(page, " not reached by the end |"),

@@ -384,14 +384,25 @@ fn variants(spec: &StudySpec, path: &Path) -> Result<Vec<Variant>, (String, Stri
 
 /// What the study asks of its variants: an exact solution for the L1
 /// errors of its quantities (or, without quantities, gauges to study),
-/// kinetics to sweep the tolerance of, and the variants its
-/// substep bounds name.
+/// kinetics to sweep the tolerance of, the variants its substep bounds
+/// name, and a first variant whose scene, at every tier, has the same model
+/// its `same_model` zoning asks for.
 fn validate_variants(spec: &StudySpec, variants: &[Variant]) -> Result<(), (String, String)> {
-    if let (Some(same_model), Some(first)) = (spec.same_model, variants.first()) {
-        check_same_model(&first.scene, same_model.zoning()).map_err(|error| match error {
-            SameModelError::Zoning { key, reason } => (format!("same_model.{key}"), reason),
-            other => ("same_model".to_string(), other.to_string()),
-        })?;
+    if let (Some(zoning), Some(first)) = (spec.same_model, variants.first()) {
+        if !spec.quantities.is_empty() || spec.axis() == Axis::Tolerance {
+            return Err((
+                "same_model".into(),
+                "only a study of gauges (quantities = [], a sweep of the particle count) \
+                 shows the same model"
+                    .into(),
+            ));
+        }
+        for scene in [&first.scene, &first.smoke_scene] {
+            check_same_model(scene, zoning).map_err(|error| match error {
+                SameModelError::Zoning { key, reason } => (format!("same_model.{key}"), reason),
+                other => ("same_model".to_string(), other.to_string()),
+            })?;
+        }
     }
     for v in variants {
         let (exact, gauges) = (v.scene.exact.is_some(), !v.scene.gauges.is_empty());

@@ -277,7 +277,8 @@ pub struct StudyOutcome {
     /// The largest case's gauge records (empty without gauges).
     pub largest_gauges: Vec<crate::gauges::Record>,
     /// The same model's figures on a Lagrangian line, where the study asks
-    /// for them (`same_model`) and the harness ran it (a sweep leaves it out).
+    /// for them (`same_model`): `study::sweep` leaves them out (the gate's
+    /// sweep), `jobs::sweep` and `jobs::rebuild` fill them in.
     pub same_model: Option<crate::gauges::SameModelFigures>,
 }
 

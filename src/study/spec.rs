@@ -73,27 +73,7 @@ pub struct StudySpec {
     /// The same model on a Lagrangian line beside the particles, in a study
     /// of gauges: its figures and their errors in the report's section.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub same_model: Option<SameModelSpec>,
-}
-
-/// `same_model`: the Lagrangian line's zoning (`exact::lagrangian::Zoning`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SameModelSpec {
-    /// Equal zones across the innermost region.
-    pub charge_zones: usize,
-    /// Each zone's width over the one inside it.
-    pub grading: f64,
-}
-
-impl SameModelSpec {
-    /// The zoning it names.
-    pub fn zoning(self) -> Zoning {
-        Zoning {
-            charge_zones: self.charge_zones,
-            grading: self.grading,
-        }
-    }
+    pub same_model: Option<Zoning>,
 }
 
 /// `[scan]`: a dotted scene key and the values each variant runs it at.

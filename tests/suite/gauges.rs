@@ -366,8 +366,8 @@ fn a_long_record_is_thinned_to_each_bins_extremes_in_time_order() {
 
 /// A study of Sod's gauges with the same model beside the particles: its
 /// section shows a row per gauge of the Lagrangian line's figures, with
-/// its energy kept to round-off, and the gauge the shock reaches close to
-/// the particles' peak (the exact jump, within 5 % for both).
+/// its energy kept to round-off; at the gauge the shock reaches, the
+/// line's peak and the finest particles' are the exact jump within 5 %.
 #[test]
 fn a_gauge_study_shows_the_same_model_beside_the_particles() {
     let dir = tempfile::tempdir().unwrap();
@@ -402,7 +402,22 @@ fn a_gauge_study_shows_the_same_model_beside_the_particles() {
     assert_eq!(cells[3], "right");
     let (left, right) = common::sod_states();
     let exact = RiemannProblem::new(left, right, 1.4, 0.0).unwrap().star().p - 0.1;
-    let peak: f64 = cells[5].parse().unwrap();
-    assert!((peak / exact - 1.0).abs() < 0.05, "{peak} against {exact}");
+    let particles = markdown
+        .lines()
+        .find(|l| l.starts_with("| cubic N=400 |") && l.contains("| right |"))
+        .unwrap_or_else(|| panic!("{markdown}"));
+    for row in [rows[0], particles] {
+        let peak: f64 = row
+            .split('|')
+            .map(str::trim)
+            .nth(5)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            (peak / exact - 1.0).abs() < 0.05,
+            "{peak} against {exact}: {row}"
+        );
+    }
     assert!(rows[1].contains("| left |") && rows[1].contains("not reached by the end"));
 }

@@ -100,7 +100,8 @@ enum Command {
         threads: Threads,
     },
     /// Rebuild each study's results.csv, figures and section from its
-    /// finished cases, running nothing, and with no study named
+    /// finished cases, running none (a study's same model, a reference,
+    /// runs), and with no study named
     /// reports/REPORT.md; names the cases that are not finished. Named
     /// studies take the full sweep unless a tier is given (as `sweep`),
     /// the main job's studies the smoke sweep (as the main job).
@@ -249,7 +250,8 @@ enum ExactCommand {
     /// line (von Neumann–Richtmyer, each explosive detonated at once at
     /// constant volume): each gauge's arrival, peak, impulses and durations,
     /// and their errors against Kingery–Bulmash where the scene compares
-    /// with it, as JSON. It tells the model's own error from the particles'.
+    /// with it, and the line's energy error |ΔE| / E₀, as JSON. It tells
+    /// the model's own error from the particles'.
     SameModel {
         /// The scene file.
         scene: PathBuf,
