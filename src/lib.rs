@@ -78,6 +78,8 @@ pub mod neighbors;
 pub mod output;
 #[deny(missing_docs)]
 pub mod particles;
+#[deny(missing_docs)]
+pub mod ranks;
 pub mod report;
 pub mod scene;
 pub mod simulation;

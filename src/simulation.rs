@@ -14,13 +14,15 @@ use crate::init::{self, InitError};
 use crate::kernel::Kernel;
 use crate::memory;
 use crate::metrics::{self, L1Errors};
+use crate::ranks::{Alone, Ranks};
 use crate::scene::{Scene, SceneError};
 use crate::snapshot::Snapshot;
-use crate::solver::{Breakdown, PhaseTimings, Solver, SolverConfig};
+use crate::solver::{Breakdown, DecompositionReport, PhaseTimings, Solver, SolverConfig};
 use crate::space::Vector;
 use glass_cache::GlassCache;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(Debug, thiserror::Error)]
@@ -159,6 +161,10 @@ pub struct Summary {
     /// How often the neighbour list was built (it is kept across steps otherwise).
     #[serde(default)]
     pub neighbor_list_builds: u64,
+    /// How the pair passes were shared among processes (a run on one has
+    /// none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decomposition: Option<DecompositionReport>,
     /// What the set-up warns of (a glass that did not relax, a run that
     /// takes most of the machine's memory), one line each.
     #[serde(default)]
@@ -201,10 +207,21 @@ pub struct RunOutcome {
 /// Runs `scene` on the current rayon pool; `progress(t, steps)` follows the
 /// run (a trait object, so that the solver is compiled once, here).
 pub fn run(scene: &Scene, progress: &mut dyn FnMut(f64, u64)) -> Result<RunOutcome, RunError> {
+    run_shared(scene, Arc::new(Alone), progress)
+}
+
+/// Runs `scene` with its pair passes shared among the processes `ranks`,
+/// each of which calls this alike (`crate::ranks`): every process returns
+/// the same outcome, the one `run` gives.
+pub fn run_shared(
+    scene: &Scene,
+    ranks: Arc<dyn Ranks>,
+    progress: &mut dyn FnMut(f64, u64),
+) -> Result<RunOutcome, RunError> {
     match scene.dim {
-        1 => run_in::<1>(scene, progress),
-        2 => run_in::<2>(scene, progress),
-        3 => run_in::<3>(scene, progress),
+        1 => run_in::<1>(scene, ranks, progress),
+        2 => run_in::<2>(scene, ranks, progress),
+        3 => run_in::<3>(scene, ranks, progress),
         d => unreachable!("validated scenes have dim 1..=3, got {d}"),
     }
 }
@@ -251,6 +268,7 @@ pub fn with_threads<T: Send>(
 
 fn run_in<const D: usize>(
     scene: &Scene,
+    ranks: Arc<dyn Ranks>,
     progress: &mut dyn FnMut(f64, u64),
 ) -> Result<RunOutcome, RunError> {
     let reference = reference_for(scene).map_err(|reason| RunError::Exact {
@@ -258,7 +276,7 @@ fn run_in<const D: usize>(
         reason,
     })?;
     let started = Instant::now();
-    let (mut solver, spacing, mut warnings) = solver_for::<D>(scene)?;
+    let (mut solver, spacing, mut warnings) = solver_for::<D>(scene, ranks)?;
     warnings.extend(estimate::check(scene).ok().flatten());
     let setup_seconds = started.elapsed().as_secs_f64();
     let stepping = Instant::now();
@@ -499,6 +517,7 @@ impl Summary {
             effects: solver.counters(),
             phase_seconds: solver.timings(),
             neighbor_list_builds: solver.neighbor_list_builds(),
+            decomposition: solver.decomposition(),
             warnings,
         }
     }
@@ -506,12 +525,15 @@ impl Summary {
 
 /// The solver of `scene`, set up at t = 0 (what a benchmark steps).
 pub fn set_up<const D: usize>(scene: &Scene) -> Result<Solver<D>, RunError> {
-    solver_for(scene).map(|(solver, ..)| solver)
+    solver_for(scene, Arc::new(Alone)).map(|(solver, ..)| solver)
 }
 
 /// The solver at t = 0 for `scene`, the mean initial particle spacing, and
 /// what the set-up warns of.
-fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<String>), RunError> {
+fn solver_for<const D: usize>(
+    scene: &Scene,
+    ranks: Arc<dyn Ranks>,
+) -> Result<(Solver<D>, f64, Vec<String>), RunError> {
     let breakdown = |breakdown| RunError::Breakdown {
         scene: scene.name.clone(),
         breakdown,
@@ -532,6 +554,7 @@ fn solver_for<const D: usize>(scene: &Scene) -> Result<(Solver<D>, f64, Vec<Stri
         time_step: scene.time_step,
         geometry: scene.geometry,
         density: scene.density,
+        ranks,
     };
     let init::Initial {
         mut particles,
@@ -625,7 +648,7 @@ fn step_rate_in<const D: usize>(scene: &Scene, steps: Option<u64>) -> Result<Ste
         breakdown,
     };
     let resident_before = memory::resident_bytes();
-    let (mut solver, _, _) = solver_for::<D>(scene)?;
+    let (mut solver, _, _) = solver_for::<D>(scene, Arc::new(Alone))?;
     // the glass relaxation's buffers are gone: the peak is the stepping's
     memory::reset_peak();
     let before = solver.timings();

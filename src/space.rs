@@ -4,7 +4,13 @@ use std::ops::{Add, AddAssign, Index, IndexMut, Mul, Neg, Sub, SubAssign};
 
 /// A vector in D dimensions: a position, a velocity, a displacement.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
 pub struct Vector<const D: usize>(pub [f64; D]);
+
+// SAFETY: a transparent wrapper of D f64s: no padding, and any bits are a
+// value (what a pass's results need to cross between processes as bytes).
+unsafe impl<const D: usize> bytemuck::Zeroable for Vector<D> {}
+unsafe impl<const D: usize> bytemuck::Pod for Vector<D> {}
 
 impl<const D: usize> Default for Vector<D> {
     fn default() -> Self {

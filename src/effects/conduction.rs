@@ -59,7 +59,8 @@ pub struct Conduction {
 }
 
 /// One particle's heating rate and pair count.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct ConductionSum {
     rate: f64,
     pairs: u64,

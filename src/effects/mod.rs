@@ -219,8 +219,10 @@ impl<const D: usize> std::ops::AddAssign for Source<D> {
 /// particles an effect sees are the N real ones, followed in the pair pass by
 /// mirror copies at walls; the fields an effect owns cover the real ones.
 pub trait Effect: Send + Sync {
-    /// What the effect sums over a particle's pairs in the force pass.
-    type PairSum: Copy + Default + Send + Sync;
+    /// What the effect sums over a particle's pairs in the force pass
+    /// (plain numbers, `Pod`: the sums of a run shared among processes
+    /// cross between them as bytes, `ranks`).
+    type PairSum: Copy + Default + Send + Sync + bytemuck::Pod;
 
     /// Set-up at t = 0: allocate the fields the effect owns.
     fn start<const D: usize>(&mut self, _particles: &Particles<D>) {}

@@ -26,7 +26,8 @@ macro_rules! effect_set {
         }
 
         #[doc = concat!("What each effect of [`", stringify!($set), "`] sums over a particle's pairs.")]
-        #[derive(Clone, Copy, Default)]
+        #[derive(Clone, Copy, Default, bytemuck::Pod, bytemuck::Zeroable)]
+        #[repr(C)]
         $vis struct $sums {
             $(
                 #[doc = concat!("The `", stringify!($name), "` effect's sum.")]

@@ -78,9 +78,18 @@ impl Viscosity {
     }
 }
 
+/// What the viscosity sums over a particle's pairs.
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct ViscositySum {
+    /// The approaching pairs.
+    approaching: u64,
+    /// What the switch measures.
+    flow: FlowSum,
+}
+
 impl Effect for Viscosity {
-    /// Approaching pairs, and what the switch measures.
-    type PairSum = (u64, FlowSum);
+    type PairSum = ViscositySum;
 
     fn start<const D: usize>(&mut self, particles: &Particles<D>) {
         if let Some(switch) = &mut self.switch {
@@ -124,17 +133,17 @@ impl Effect for Viscosity {
             let viscous = pi * 0.5 * (pair.f_i + pair.f_j);
             force.push += viscous;
             force.heat += 0.5 * viscous;
-            sum.0 += 1;
+            sum.approaching += 1;
         }
         if let Some(switch) = &self.switch {
-            switch.pair(pair, &mut sum.1);
+            switch.pair(pair, &mut sum.flow);
         }
     }
 
     fn record_pairs(&mut self, i: usize, sum: Self::PairSum) {
-        self.approaching_pairs += sum.0;
+        self.approaching_pairs += sum.approaching;
         if let Some(switch) = &mut self.switch {
-            switch.record_pairs(i, sum.1);
+            switch.record_pairs(i, sum.flow);
         }
     }
 

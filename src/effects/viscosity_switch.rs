@@ -141,7 +141,8 @@ pub struct Flow {
 }
 
 /// What the force pass sums over a particle's pairs.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct FlowSum {
     /// ∂v^a/∂x^b.
     gradient: [[f64; 3]; 3],

@@ -10,6 +10,7 @@ use crate::effects::{Effect, Fault, Smoothing};
 use crate::kernel::SUPPORT;
 use crate::neighbor_list::NeighborList;
 use crate::particles::{Particles, CHUNK};
+use crate::ranks::{bytes_of, Ranks, Reduce};
 use crate::space::Vector;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -57,6 +58,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// the others' `outgrown` stays zero, as every sweep that ended an
     /// evaluation left it.
     fn density_sweep(&mut self, n: usize, t: Option<f64>) -> DensityStatus {
+        let own = self.own(n);
         let list = self.neighbors.as_ref().expect("built before the densities");
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
         let line = self.line.as_ref();
@@ -88,29 +90,31 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             particles: (x, m, e, material),
         };
         let Some(bins) = &self.bins else {
-            return (
-                &mut h[..n],
-                &mut rho[..n],
-                &mut omega[..n],
-                &mut pressure[..n],
-                &mut c[..n],
-                &mut self.force_terms[..n],
-                &mut self.kernel_rho[..n],
-                &mut self.outgrown[..n],
+            // this process's particles (all of them, unless shared)
+            let status = (
+                &mut h[own.clone()],
+                &mut rho[own.clone()],
+                &mut omega[own.clone()],
+                &mut pressure[own.clone()],
+                &mut c[own.clone()],
+                &mut self.force_terms[own.clone()],
+                &mut self.kernel_rho[own.clone()],
+                &mut self.outgrown[own.clone()],
             )
                 .into_par_iter()
                 .enumerate()
                 .with_min_len(CHUNK)
                 .map_init(
                     Vec::new,
-                    |row, (i, (h, rho, omega, p, c, terms, kernel_rho, outgrown))| {
+                    |row, (k, (h, rho, omega, p, c, terms, kernel_rho, outgrown))| {
                         let summed = if line.is_some() { *kernel_rho } else { *rho };
                         densities
-                            .solve(row, i, *h, summed)
+                            .solve(row, own.start + k, *h, summed)
                             .store((h, omega, kernel_rho, rho, p, c, terms, outgrown))
                     },
                 )
                 .reduce(DensityStatus::default, DensityStatus::merge);
+            return self.share_densities(n, status);
         };
         let solved: Vec<SolvedDensity<D>> = bins
             .actives
@@ -187,6 +191,43 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
     }
 
+    /// Where the pass is shared among processes: each process's solves
+    /// sent to every other (the force terms' kernels made again from the
+    /// h), and the status of the whole pass.
+    fn share_densities(&mut self, n: usize, status: DensityStatus) -> DensityStatus {
+        if !self.shared() {
+            return status;
+        }
+        let (ranks, segments) = (&*self.config.ranks, &self.decomposition.segments);
+        let p = &mut self.particles;
+        let mut terms: Vec<[f64; 2]> = self.force_terms[..n]
+            .iter()
+            .map(|terms| [terms.pressure, terms.volume])
+            .collect();
+        segments.share(
+            ranks,
+            &mut [
+                bytes_of(&mut p.h, n),
+                bytes_of(&mut p.omega, n),
+                bytes_of(&mut p.rho, n),
+                bytes_of(&mut p.p, n),
+                bytes_of(&mut p.c, n),
+                bytes_of(&mut self.kernel_rho, n),
+                bytes_of(&mut self.outgrown, n),
+                bytes_of(&mut terms, n),
+            ],
+        );
+        let kernel = self.config.kernel;
+        for (i, (slot, [pressure, volume])) in self.force_terms.iter_mut().zip(terms).enumerate() {
+            *slot = ForceTerms {
+                kernel: kernel.at(p.h[i]),
+                pressure,
+                volume,
+            };
+        }
+        status.combined(ranks)
+    }
+
     /// Rebuilds the list wide enough for the h each outgrown particle tried
     /// (the rest their own, a mirror its source's, which the sweep may have
     /// changed), the `rebuilds`-th time in this evaluation; too many stop
@@ -221,7 +262,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .map(|(i, &tried)| tried.max(h[source(i)]))
             .collect();
         let started = Instant::now();
-        self.rebuild_neighbors(h_covered);
+        self.rebuild_neighbors(h_covered, n);
         let seconds = started.elapsed().as_secs_f64();
         // counted as neighbour time, not density time
         self.timings.neighbors += seconds;
@@ -230,8 +271,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 
     /// A fresh neighbour list at the current positions that covers
-    /// smoothing length `h_covered[i]` for each particle.
-    pub(super) fn rebuild_neighbors(&mut self, h_covered: Vec<f64>) {
+    /// smoothing length `h_covered[i]` for each particle, and the first
+    /// `n` (the real ones) shared anew among processes if need be.
+    pub(super) fn rebuild_neighbors(&mut self, h_covered: Vec<f64>, n: usize) {
         let reach = h_covered.into_iter().map(|h| self.reach(h)).collect();
         self.neighbors = Some(crate::neighbor_list::NeighborList::build(
             &self.particles.x,
@@ -239,6 +281,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             reach,
         ));
         self.neighbor_list_builds += 1;
+        self.balance(n);
     }
 
     /// Whether the kept list still covers every support grown by `H_GROWTH`.
@@ -431,6 +474,22 @@ impl DensityStatus {
         unsettled: None,
         no_pressure: None,
     };
+
+    /// The status of a pass whose processes each found `self`.
+    fn combined(self, ranks: &dyn Ranks) -> Self {
+        let index = |i: Option<usize>| i.map_or(u64::MAX, |i| i as u64);
+        let mut first = [index(self.unsettled), index(self.no_pressure)];
+        ranks.combine(&mut first, Reduce::Min);
+        let mut counts = [self.iterations as u64, self.any_outgrown as u64];
+        ranks.combine(&mut counts, Reduce::Sum);
+        let found = |i: u64| (i != u64::MAX).then_some(i as usize);
+        Self {
+            iterations: counts[0] as usize,
+            any_outgrown: counts[1] > 0,
+            unsettled: found(first[0]),
+            no_pressure: found(first[1]),
+        }
+    }
 
     fn merge(self, other: Self) -> Self {
         // the lowest index, so that any thread count names the same particle

@@ -5,6 +5,7 @@ use super::boundaries::source_of;
 use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
 use crate::neighbor_list::Neighbour;
+use crate::ranks::bytes_of;
 use crate::space::Vector;
 use rayon::prelude::*;
 
@@ -12,6 +13,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// Rates of the first `n` particles; the rest are mirrors (of `mirror_sources`).
     pub(super) fn compute_forces(&mut self, n: usize, mirror_sources: &[u32]) {
         let per_task = self.particles_per_task(n);
+        let own = self.own(n);
         let list = self.neighbors.as_ref().expect("built with the densities");
         let (domain, effects, terms) = (&self.config.domain, &self.effects, &self.force_terms);
         let active = self.bins.as_ref().map(|bins| &bins.active[..]);
@@ -30,20 +32,22 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             Some(line) => (Some(line), &self.kernel_rho[..]),
             None => (None, &particles.rho[..]),
         };
+        // this process's particles (all of them, unless shared)
         (
-            &mut a[..n],
-            &mut dedt[..n],
-            &mut signal[..n],
-            &mut self.pair_sums[..n],
-            &mut self.wall_acceleration[..n],
-            &mut self.density_rate[..n],
+            &mut a[own.clone()],
+            &mut dedt[own.clone()],
+            &mut signal[own.clone()],
+            &mut self.pair_sums[own.clone()],
+            &mut self.wall_acceleration[own.clone()],
+            &mut self.density_rate[own.clone()],
         )
             .into_par_iter()
             .enumerate()
             .with_min_len(per_task)
             .for_each_init(
                 Vec::new,
-                |row, (i, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
+                |row, (k, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
+                    let i = own.start + k;
                     if !evaluates(active, i) {
                         return;
                     }
@@ -121,7 +125,29 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 },
             );
         (self.particles.a, self.particles.dedt, self.particles.signal) = (a, dedt, signal);
+        self.share_forces(n);
         self.record_pair_sums();
+    }
+
+    /// Where the pass is shared among processes: each process's rates and
+    /// pair sums sent to every other.
+    fn share_forces(&mut self, n: usize) {
+        if !self.shared() {
+            return;
+        }
+        let (ranks, segments) = (&*self.config.ranks, &self.decomposition.segments);
+        let p = &mut self.particles;
+        segments.share(
+            ranks,
+            &mut [
+                bytes_of(&mut p.a, n),
+                bytes_of(&mut p.dedt, n),
+                bytes_of(&mut p.signal, n),
+                bytes_of(&mut self.wall_acceleration, n),
+                bytes_of(&mut self.density_rate, n),
+                bytes_of(&mut self.pair_sums, n),
+            ],
+        );
     }
 
     /// Hands the effects the pair sums of the particles just evaluated.

@@ -11,6 +11,7 @@
 mod audit;
 mod boundaries;
 pub mod curvilinear;
+mod decomposition;
 mod density_pass;
 mod energy_control;
 mod forces;
@@ -19,6 +20,7 @@ mod sources;
 mod time_bins;
 
 pub use audit::Breakdown;
+pub use decomposition::DecompositionReport;
 pub use ledger::Ledger;
 
 use crate::density::{DensityEstimate, DensityState};
@@ -29,10 +31,12 @@ use crate::kernel::{Kernel, KernelAt};
 use crate::materials::{EosOutput, MaterialState, Materials};
 use crate::neighbor_list::NeighborList;
 use crate::particles::{Particles, CHUNK, SWEEP};
+use crate::ranks::Ranks;
 use crate::space::Vector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// A neighbour list is kept while every support could still grow by this
@@ -163,6 +167,9 @@ pub struct SolverConfig<const D: usize> {
     pub geometry: Geometry,
     /// What the density sums weigh each particle by.
     pub density: DensityEstimate,
+    /// The processes the run's pair passes are shared among
+    /// (`ranks::Alone`: this one alone).
+    pub ranks: Arc<dyn Ranks>,
 }
 
 /// Wall-clock seconds spent in each phase of the step.
@@ -253,6 +260,8 @@ pub struct Solver<const D: usize, E: Effect = Registered> {
     wall_push_now: ledger::WallPush<D>,
     ledger: Ledger<D>,
     energy_control: Option<energy_control::EnergyControl>,
+    /// Which particles this process evaluates in the pair passes.
+    decomposition: decomposition::Decomposition,
 }
 
 impl<const D: usize, E: Effect> Solver<D, E> {
@@ -267,6 +276,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let energy_control = config.time_step.energy_tolerance.map(|tolerance| {
             energy_control::EnergyControl::new(tolerance, particles.total_energy(particles.len()))
         });
+        let decomposition = decomposition::Decomposition::new(particles.len(), config.ranks.size());
         let line = config.geometry.is_curvilinear().then(|| {
             let kernel = Kernel::new(config.kernel.kind());
             curvilinear::LineMeasure::new(config.geometry, &kernel, config.eta)
@@ -301,6 +311,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             wall_push_now: Default::default(),
             ledger: Ledger::default(),
             energy_control,
+            decomposition,
         };
         solver.compute_rates(0.0)?;
         solver.record_extremes();
@@ -629,7 +640,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     ) -> Result<(), Breakdown> {
         let started = Instant::now();
         if !self.neighbors_still_cover() {
-            self.rebuild_neighbors(self.particles.h.clone());
+            self.rebuild_neighbors(self.particles.h.clone(), n);
         }
         self.timings.neighbors += started.elapsed().as_secs_f64();
 
@@ -821,6 +832,7 @@ mod tests {
             },
             geometry: Geometry::Planar,
             density: DensityEstimate::Mass,
+            ranks: Arc::new(crate::ranks::Alone),
         };
         let lower_edges = widths.iter().scan(0.0, |edge, &dx| {
             *edge += dx;

@@ -19,6 +19,7 @@ const LAYERS: [(&str, &[&str]); 4] = [
             "materials",
             "density",
             "particles",
+            "ranks",
             "neighbors",
             "neighbor_list",
             "effects",

@@ -30,6 +30,7 @@ mod neighbors;
 mod noh_exact;
 mod performance;
 mod plots;
+mod ranks;
 mod riemann_exact;
 mod scene_format;
 mod scenes;

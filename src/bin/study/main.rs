@@ -6,6 +6,7 @@
 // `!(x > 0.0)` on purpose: NaN arguments must be refused too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod processes;
 mod progress;
 
 use anyhow::{bail, Context, Result};
@@ -22,6 +23,7 @@ use blastsph::io;
 use blastsph::jobs::{self, JobOptions};
 use blastsph::materials::{IdealGas, Jwl};
 use blastsph::output;
+use blastsph::ranks::Ranks;
 use blastsph::report::page;
 use blastsph::scene::Scene;
 use blastsph::simulation::{self, RunError};
@@ -31,6 +33,7 @@ use blastsph::vtk;
 use clap::{Args, Parser, Subcommand};
 use progress::{CaseProgress, RunProgress};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 #[derive(Parser)]
 #[command(
@@ -403,6 +406,9 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     let vtk = !cli.no_vtk;
+    if !matches!(cli.command, Some(Command::Run { .. })) {
+        processes::refuse_many()?;
+    }
     match cli.command {
         None => main_job(cli.tier.tier(Tier::Smoke), vtk),
         Some(Command::Sweep {
@@ -456,7 +462,11 @@ fn run(cli: Cli) -> Result<()> {
             particles,
             out,
             threads,
-        }) => run_scene(&scene, particles, out, threads.threads, vtk),
+        }) => {
+            let ranks = processes::start()?;
+            let result = run_scene(&scene, (particles, out, threads.threads, vtk), &ranks);
+            processes::end(result, &*ranks)
+        }
         Some(Command::Exact(exact)) => print_exact(exact),
         Some(Command::Bench {
             scene: path,
@@ -590,20 +600,28 @@ fn load_scene(path: &Path, particles: Option<usize>) -> Result<Scene> {
     Ok(scene)
 }
 
+/// `study run`: the scene run (with `--particles`) on `threads`, its
+/// pair passes shared among the processes `ranks`, of which the first
+/// writes the outputs to `out`.
 fn run_scene(
     path: &Path,
-    particles: Option<usize>,
-    out: Option<PathBuf>,
-    threads: Option<usize>,
-    vtk: bool,
+    (particles, out, threads, vtk): (Option<usize>, Option<PathBuf>, Option<usize>, bool),
+    ranks: &Arc<dyn Ranks>,
 ) -> Result<()> {
     let scene = load_scene(path, particles)?;
     let out = out.unwrap_or_else(|| Path::new("reports/runs").join(&scene.name));
-    let progress = RunProgress::new(&scene.name, scene.end_time);
+    let first = ranks.rank() == 0;
+    let progress = first.then(|| RunProgress::new(&scene.name, scene.end_time));
+    let show = |time, steps| progress.iter().for_each(|bar| bar.show(time, steps));
     let result = simulation::with_threads(threads, || {
-        simulation::run(&scene, &mut |time, steps| progress.show(time, steps))
+        simulation::run_shared(&scene, Arc::clone(ranks), &mut |time, steps| {
+            show(time, steps)
+        })
     })?;
-    progress.finish();
+    progress.iter().for_each(RunProgress::finish);
+    if !first {
+        return result.map(|_| ()).map_err(anyhow::Error::from);
+    }
     // a run that stopped keeps what it passed through beside the diagnostic
     if let Err(RunError::Stopped { outcome, .. }) = &result {
         io::write_json(&out.join("summary.json"), &outcome.summary)?;

@@ -53,6 +53,7 @@ pub fn open_line(length: f64, materials: Materials) -> SolverConfig<1> {
         },
         geometry: Geometry::Planar,
         density: DensityEstimate::Mass,
+        ranks: std::sync::Arc::new(blastsph::ranks::Alone),
     }
 }
 

@@ -1,0 +1,96 @@
+//! The run's particles shared among processes (`crate::ranks`): each
+//! evaluates the pair passes of its own segment, cut along the solver's
+//! particle order and balanced by the pairs each particle interacts with.
+
+use super::Solver;
+use crate::effects::Effect;
+use crate::ranks::Segments;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+
+/// A cut whose largest segment carries more than this over the mean work
+/// is cut again at the next neighbour-list build.
+pub(super) const REBALANCE: f64 = 1.02;
+
+/// The segments of a run shared among processes, and how well they were
+/// balanced.
+#[derive(Clone, Debug)]
+pub(super) struct Decomposition {
+    pub(super) segments: Segments,
+    report: DecompositionReport,
+}
+
+/// How a run's pair passes were shared among its processes, for its summary.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DecompositionReport {
+    /// The processes.
+    pub ranks: usize,
+    /// The times the particles were cut anew.
+    pub rebalances: u64,
+    /// The largest segment's pairs over the mean segment's, at the latest
+    /// neighbour-list build (after re-cutting, if it re-cut).
+    pub imbalance: f64,
+    /// The largest such imbalance the run stepped with.
+    pub worst_imbalance: f64,
+}
+
+impl Decomposition {
+    /// `n` particles of equal work among `ranks` processes.
+    pub(super) fn new(n: usize, ranks: usize) -> Self {
+        let segments = Segments::balanced(&vec![1; n], ranks);
+        Self {
+            segments,
+            report: DecompositionReport {
+                ranks,
+                rebalances: 0,
+                imbalance: 1.0,
+                worst_imbalance: 1.0,
+            },
+        }
+    }
+}
+
+impl<const D: usize, E: Effect> Solver<D, E> {
+    /// Whether this evaluation's pair passes are shared among processes:
+    /// on one global step, with more than one process. Individual steps
+    /// evaluate their active particles on every process.
+    pub(super) fn shared(&self) -> bool {
+        self.config.ranks.size() > 1 && self.bins.is_none()
+    }
+
+    /// The particles of the first `n` this process evaluates.
+    pub(super) fn own(&self, n: usize) -> Range<usize> {
+        if self.shared() {
+            self.decomposition.segments.of(self.config.ranks.rank())
+        } else {
+            0..n
+        }
+    }
+
+    /// After a neighbour-list build: the first `n` particles (the real
+    /// ones) cut again by the pairs each now interacts with, where the cut
+    /// in place is out of balance. Every process cuts alike, from the same
+    /// list.
+    pub(super) fn balance(&mut self, n: usize) {
+        if self.config.ranks.size() == 1 {
+            return;
+        }
+        let list = self.neighbors.as_ref().expect("just built");
+        let work: Vec<u64> = (0..n).map(|i| list.candidates(i).len() as u64).collect();
+        let decomposition = &mut self.decomposition;
+        let mut imbalance = decomposition.segments.imbalance(&work);
+        if imbalance > REBALANCE || decomposition.segments.len() != n {
+            decomposition.segments = Segments::balanced(&work, self.config.ranks.size());
+            decomposition.report.rebalances += 1;
+            imbalance = decomposition.segments.imbalance(&work);
+        }
+        let report = &mut decomposition.report;
+        report.imbalance = imbalance;
+        report.worst_imbalance = report.worst_imbalance.max(imbalance);
+    }
+
+    /// How the run's pair passes were shared among processes (none on one).
+    pub fn decomposition(&self) -> Option<DecompositionReport> {
+        (self.config.ranks.size() > 1).then(|| self.decomposition.report.clone())
+    }
+}

@@ -1,0 +1,197 @@
+//! One run shared among MPI processes (`mpirun -np P study run …`, a build
+//! with `--features mpi`) gives the bits of the run on one process, and a
+//! failure on any process stops them all. Run with
+//! `cargo test --release --features mpi --test mpi` on a machine with
+//! OpenMPI (`libopenmpi-dev`, `openmpi-bin`).
+
+use blastsph::output;
+use blastsph::scene::Scene;
+use blastsph::simulation;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn studies() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies")
+}
+
+/// `mpirun -np ranks study ARGS` (more ranks than cores allowed; as root
+/// too, where the CI machines run).
+fn mpirun(ranks: usize, args: &[&str]) -> Command {
+    let mut command = Command::new("mpirun");
+    command
+        .args(["--oversubscribe", "-np", &ranks.to_string()])
+        .arg(env!("CARGO_BIN_EXE_study"))
+        .args(args)
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    command
+}
+
+fn run_to_end(mut command: Command) -> Output {
+    command
+        .output()
+        .expect("mpirun starts (is OpenMPI installed?)")
+}
+
+/// The shipped scene `name` (which names no other file) with its end time
+/// replaced, written to `folder`.
+fn scene_ending_at(folder: &Path, name: &str, end_time: &str) -> PathBuf {
+    let text = std::fs::read_to_string(studies().join(name)).expect("a shipped scene");
+    let text: Vec<String> = text
+        .lines()
+        .map(|line| match line.starts_with("end_time =") {
+            true => format!("end_time = {end_time}"),
+            false => line.to_string(),
+        })
+        .collect();
+    let path = folder.join(name);
+    std::fs::write(&path, text.join("\n")).expect("a temporary folder is writable");
+    path
+}
+
+/// The scene at `path` with `particles`, run in this process (no MPI) and
+/// under mpirun on 1, 2, 3 and 4 processes: the final snapshots agree to
+/// the bit.
+fn same_bits_under_mpirun(path: &Path, particles: usize) {
+    let mut scene = Scene::load(path).expect("a valid scene");
+    scene.set_particle_count(particles);
+    let alone = simulation::with_threads(Some(2), || simulation::run(&scene, &mut |_, _| {}))
+        .unwrap()
+        .expect("the scene runs");
+    let expected = output::snapshot_csv(alone.snapshots.last().unwrap()).unwrap();
+    let folder = tempfile::tempdir().unwrap();
+    for ranks in 1..=4 {
+        let out = folder.path().join(format!("np{ranks}"));
+        let output = run_to_end(mpirun(
+            ranks,
+            &[
+                "run",
+                path.to_str().unwrap(),
+                "--particles",
+                &particles.to_string(),
+                "--out",
+                out.to_str().unwrap(),
+                "--no-vtk",
+                "--threads",
+                "1",
+            ],
+        ));
+        assert!(
+            output.status.success(),
+            "{} on {ranks}: {}",
+            scene.name,
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let csv = std::fs::read(out.join("final.csv")).expect("the first process writes");
+        assert!(
+            csv == expected,
+            "{} on {ranks} processes ends with other numbers than in one",
+            scene.name
+        );
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(summary["energy_error"], alone.summary.energy_error);
+        if ranks > 1 {
+            let imbalance = summary["decomposition"]["imbalance"].as_f64().unwrap();
+            assert!(
+                imbalance <= 1.05,
+                "{} on {ranks}: imbalance {imbalance}",
+                scene.name
+            );
+        }
+    }
+}
+
+#[test]
+fn the_2d_blast_at_8000_particles_agrees_to_the_bit_on_1_to_4_processes() {
+    same_bits_under_mpirun(&studies().join("sedov.toml"), 8000);
+}
+
+#[test]
+fn the_slab_with_two_materials_and_kinetics_agrees_to_the_bit() {
+    same_bits_under_mpirun(&studies().join("tnt_kinetics.toml"), 1000);
+}
+
+#[test]
+fn the_walled_tube_agrees_to_the_bit() {
+    same_bits_under_mpirun(&studies().join("sod.toml"), 800);
+}
+
+#[test]
+fn the_periodic_3d_box_agrees_to_the_bit() {
+    let folder = tempfile::tempdir().unwrap();
+    let path = scene_ending_at(folder.path(), "bench_box3d.toml", "0.05");
+    same_bits_under_mpirun(&path, 4096);
+}
+
+#[test]
+fn a_bad_scene_stops_every_process_with_one_message() {
+    let bad = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/bad_inputs/adaptive_h_tolerance_zero.toml");
+    let folder = tempfile::tempdir().unwrap();
+    let started = Instant::now();
+    let output = run_to_end(mpirun(
+        3,
+        &[
+            "run",
+            bad.to_str().unwrap(),
+            "--out",
+            folder.path().to_str().unwrap(),
+        ],
+    ));
+    assert!(!output.status.success());
+    assert!(started.elapsed() < Duration::from_secs(30), "the job hung");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let named = stderr.matches("effects.adaptive_h.tolerance").count();
+    assert_eq!(named, 1, "one message naming the key:\n{stderr}");
+}
+
+#[test]
+fn a_process_that_dies_stops_the_job() {
+    let folder = tempfile::tempdir().unwrap();
+    let sedov = studies().join("sedov.toml");
+    let out = folder.path().join("out");
+    let mut job = mpirun(
+        2,
+        &[
+            "run",
+            sedov.to_str().unwrap(),
+            "--particles",
+            "32000",
+            "--out",
+            out.to_str().unwrap(),
+            "--no-vtk",
+        ],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .expect("mpirun starts");
+    // the job's processes are mpirun's children: one of them is killed
+    std::thread::sleep(Duration::from_secs(3));
+    let children = Command::new("pgrep")
+        .args(["-P", &job.id().to_string()])
+        .output()
+        .expect("pgrep runs");
+    let child = String::from_utf8_lossy(&children.stdout)
+        .lines()
+        .next()
+        .expect("a process of the job runs")
+        .to_string();
+    let killed = Command::new("kill").args(["-9", &child]).status().unwrap();
+    assert!(killed.success());
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = job.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "the job hung after a process died"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert!(!status.success());
+    assert!(!out.join("final.csv").exists());
+}
