@@ -142,35 +142,40 @@ impl Segments {
 
     /// Sends each process's segment of every field of `fields` to every
     /// other, in one exchange. A field holds one value per particle, as
-    /// bytes (`bytes_of`); the fields travel packed particle by particle.
-    pub fn share(&self, ranks: &dyn Ranks, fields: &mut [&mut [u8]]) {
+    /// bytes (`bytes_of`). Each process's part of the exchange holds its
+    /// segment of each field in turn. Returns the bytes this process
+    /// received.
+    pub fn share(&self, ranks: &dyn Ranks, fields: &mut [&mut [u8]]) -> usize {
         let n = self.len();
         if ranks.size() == 1 || n == 0 {
-            return;
+            return 0;
         }
         let sizes: Vec<usize> = fields.iter().map(|field| field.len() / n).collect();
         let record: usize = sizes.iter().sum();
         let mut packed = vec![0; n * record];
-        let copy = |i: usize, fields: &mut [&mut [u8]], packed: &mut [u8], out: bool| {
-            let mut at = i * record;
-            for (field, &size) in fields.iter_mut().zip(&sizes) {
-                let (value, slot) = (&mut field[i * size..][..size], &mut packed[at..][..size]);
-                if out {
-                    slot.copy_from_slice(value);
-                } else {
-                    value.copy_from_slice(slot);
-                }
-                at += size;
-            }
+        // process k's segment of each field, in turn, from k's part's start
+        let parts = |k: usize| {
+            let segment = self.of(k);
+            let mut at = segment.start * record;
+            sizes.iter().map(move |&size| {
+                let part = (at, segment.start * size..segment.end * size);
+                at += segment.len() * size;
+                part
+            })
         };
-        for i in self.of(ranks.rank()) {
-            copy(i, fields, &mut packed, true);
+        let me = ranks.rank();
+        for (field, (at, range)) in fields.iter().zip(parts(me)) {
+            packed[at..at + range.len()].copy_from_slice(&field[range]);
         }
         let cuts: Vec<usize> = self.cuts.iter().map(|&cut| cut * record).collect();
         ranks.share_bytes(&mut packed, &cuts);
-        for i in 0..n {
-            copy(i, fields, &mut packed, false);
+        for k in (0..ranks.size()).filter(|&k| k != me) {
+            for (field, (at, range)) in fields.iter_mut().zip(parts(k)) {
+                let length = range.len();
+                field[range].copy_from_slice(&packed[at..at + length]);
+            }
         }
+        (n - self.of(me).len()) * record
     }
 }
 

@@ -631,24 +631,36 @@ pub struct StepRate {
     /// `study bench` is.
     pub peak_memory_bytes: Option<u64>,
     pub bytes_per_particle: Option<f64>,
+    /// How the pair passes were shared among processes (none on one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub decomposition: Option<DecompositionReport>,
 }
 
-pub fn step_rate(scene: &Scene, steps: Option<u64>) -> Result<StepRate, RunError> {
+/// The step rate of `scene`, its pair passes shared among `ranks`.
+pub fn step_rate(
+    scene: &Scene,
+    ranks: Arc<dyn Ranks>,
+    steps: Option<u64>,
+) -> Result<StepRate, RunError> {
     match scene.dim {
-        1 => step_rate_in::<1>(scene, steps),
-        2 => step_rate_in::<2>(scene, steps),
-        3 => step_rate_in::<3>(scene, steps),
+        1 => step_rate_in::<1>(scene, ranks, steps),
+        2 => step_rate_in::<2>(scene, ranks, steps),
+        3 => step_rate_in::<3>(scene, ranks, steps),
         d => unreachable!("validated scenes have dim 1..=3, got {d}"),
     }
 }
 
-fn step_rate_in<const D: usize>(scene: &Scene, steps: Option<u64>) -> Result<StepRate, RunError> {
+fn step_rate_in<const D: usize>(
+    scene: &Scene,
+    ranks: Arc<dyn Ranks>,
+    steps: Option<u64>,
+) -> Result<StepRate, RunError> {
     let breakdown = |breakdown| RunError::Breakdown {
         scene: scene.name.clone(),
         breakdown,
     };
     let resident_before = memory::resident_bytes();
-    let (mut solver, _, _) = solver_for::<D>(scene, Arc::new(Alone))?;
+    let (mut solver, _, _) = solver_for::<D>(scene, ranks)?;
     // the glass relaxation's buffers are gone: the peak is the stepping's
     memory::reset_peak();
     let before = solver.timings();
@@ -682,5 +694,6 @@ fn step_rate_in<const D: usize>(scene: &Scene, steps: Option<u64>) -> Result<Ste
         bytes_per_particle: peak_memory_bytes
             .zip(resident_before)
             .map(|(peak, before)| peak.saturating_sub(before) as f64 / particles as f64),
+        decomposition: solver.decomposition(),
     })
 }

@@ -34,15 +34,15 @@ fn run_to_end(mut command: Command) -> Output {
         .expect("mpirun starts (is OpenMPI installed?)")
 }
 
-/// The shipped scene `name` (which names no other file) with its end time
-/// replaced, written to `folder`.
-fn scene_ending_at(folder: &Path, name: &str, end_time: &str) -> PathBuf {
+/// The shipped scene `name` (which names no other file) with the line
+/// that starts with `key =` replaced by `line`, written to `folder`.
+fn scene_with(folder: &Path, name: &str, key: &str, line: &str) -> PathBuf {
     let text = std::fs::read_to_string(studies().join(name)).expect("a shipped scene");
-    let text: Vec<String> = text
+    let text: Vec<&str> = text
         .lines()
-        .map(|line| match line.starts_with("end_time =") {
-            true => format!("end_time = {end_time}"),
-            false => line.to_string(),
+        .map(|old| match old.starts_with(&format!("{key} =")) {
+            true => line,
+            false => old,
         })
         .collect();
     let path = folder.join(name);
@@ -121,7 +121,12 @@ fn the_walled_tube_agrees_to_the_bit() {
 #[test]
 fn the_periodic_3d_box_agrees_to_the_bit() {
     let folder = tempfile::tempdir().unwrap();
-    let path = scene_ending_at(folder.path(), "bench_box3d.toml", "0.05");
+    let path = scene_with(
+        folder.path(),
+        "bench_box3d.toml",
+        "end_time",
+        "end_time = 0.05",
+    );
     same_bits_under_mpirun(&path, 4096);
 }
 
@@ -194,4 +199,33 @@ fn a_process_that_dies_stops_the_job() {
     };
     assert!(!status.success());
     assert!(!out.join("final.csv").exists());
+}
+
+#[test]
+fn a_wall_clock_limit_stops_every_process_together() {
+    // each process reads its own clock: they agree to stop at once
+    let folder = tempfile::tempdir().unwrap();
+    let limited = "courant = 0.3\nmax_wall_seconds = 1.0";
+    let path = scene_with(folder.path(), "sedov.toml", "courant", limited);
+    let started = Instant::now();
+    let output = run_to_end(mpirun(
+        2,
+        &[
+            "run",
+            path.to_str().unwrap(),
+            "--particles",
+            "8000",
+            "--out",
+            folder.path().join("out").to_str().unwrap(),
+            "--no-vtk",
+        ],
+    ));
+    assert!(!output.status.success());
+    assert!(started.elapsed() < Duration::from_secs(60), "the job hung");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(
+        stderr.matches("max_wall_seconds reached").count(),
+        1,
+        "{stderr}"
+    );
 }

@@ -4,9 +4,10 @@
 
 use super::Solver;
 use crate::effects::Effect;
-use crate::ranks::Segments;
+use crate::ranks::{Reduce, Segments};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
+use std::time::Instant;
 
 /// A cut whose largest segment carries more than this over the mean work
 /// is cut again at the next neighbour-list build.
@@ -32,6 +33,14 @@ pub struct DecompositionReport {
     pub imbalance: f64,
     /// The largest such imbalance the run stepped with.
     pub worst_imbalance: f64,
+    /// The passes' results this process received from the others.
+    pub bytes_received: u64,
+    /// The exchanges of the passes' results: one per density sweep and
+    /// one per force pass.
+    pub exchanges: u64,
+    /// The seconds this process spent in them, waiting for the slowest
+    /// segment included.
+    pub exchange_seconds: f64,
 }
 
 impl Decomposition {
@@ -45,8 +54,17 @@ impl Decomposition {
                 rebalances: 0,
                 imbalance: 1.0,
                 worst_imbalance: 1.0,
+                ..DecompositionReport::default()
             },
         }
+    }
+
+    /// Books one exchange: the bytes received, and when it started.
+    pub(super) fn exchanged(&mut self, bytes: usize, started: Instant) {
+        let report = &mut self.report;
+        report.bytes_received += bytes as u64;
+        report.exchanges += 1;
+        report.exchange_seconds += started.elapsed().as_secs_f64();
     }
 }
 
@@ -87,6 +105,17 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let report = &mut decomposition.report;
         report.imbalance = imbalance;
         report.worst_imbalance = report.worst_imbalance.max(imbalance);
+    }
+
+    /// Whether the wall-clock limit is `past` on any process (each reads
+    /// its own clock), so that all stop together.
+    pub(super) fn agreed(&self, past: bool) -> bool {
+        if self.config.ranks.size() == 1 || self.config.time_step.max_wall_seconds.is_none() {
+            return past;
+        }
+        let mut any = [past as u64];
+        self.config.ranks.combine(&mut any, Reduce::Max);
+        any[0] > 0
     }
 
     /// How the run's pair passes were shared among processes (none on one).

@@ -198,13 +198,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         if !self.shared() {
             return status;
         }
+        let started = Instant::now();
         let (ranks, segments) = (&*self.config.ranks, &self.decomposition.segments);
         let p = &mut self.particles;
         let mut terms: Vec<[f64; 2]> = self.force_terms[..n]
             .iter()
             .map(|terms| [terms.pressure, terms.volume])
             .collect();
-        segments.share(
+        let received = segments.share(
             ranks,
             &mut [
                 bytes_of(&mut p.h, n),
@@ -217,15 +218,18 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 bytes_of(&mut terms, n),
             ],
         );
-        let kernel = self.config.kernel;
-        for (i, (slot, [pressure, volume])) in self.force_terms.iter_mut().zip(terms).enumerate() {
-            *slot = ForceTerms {
+        let (kernel, own) = (self.config.kernel, segments.of(ranks.rank()));
+        for i in (0..n).filter(|i| !own.contains(i)) {
+            let [pressure, volume] = terms[i];
+            self.force_terms[i] = ForceTerms {
                 kernel: kernel.at(p.h[i]),
                 pressure,
                 volume,
             };
         }
-        status.combined(ranks)
+        let status = status.combined(ranks);
+        self.decomposition.exchanged(received, started);
+        status
     }
 
     /// Rebuilds the list wide enough for the h each outgrown particle tried

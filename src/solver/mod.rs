@@ -440,10 +440,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 "time_step.max_steps reached before the end time",
             );
         }
-        if self
+        let past = self
             .deadline()
-            .is_some_and(|deadline| Instant::now() > deadline)
-        {
+            .is_some_and(|deadline| Instant::now() > deadline);
+        if self.agreed(past) {
             return self
                 .wall_time_reached("time_step.max_wall_seconds reached before the end time");
         }
@@ -615,7 +615,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         self.effects.before_density(&evaluation, &self.particles);
         self.timings.effects += started.elapsed().as_secs_f64();
         // a long pass (the kinetics' substeps) is not left to run on
-        if evaluation.past_deadline() {
+        if self.agreed(evaluation.past_deadline()) {
             return self.wall_time_reached(
                 "time_step.max_wall_seconds reached inside a step, after the effects' pass",
             );

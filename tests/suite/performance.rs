@@ -7,8 +7,10 @@ use crate::common;
 use std::process::Command;
 
 use blastsph::bench;
+use blastsph::ranks::Alone;
 use blastsph::report::performance;
 use blastsph::simulation;
+use std::sync::Arc;
 
 /// Consecutive particles of a relaxed glass lie a few spacings apart (in
 /// the random order of the relaxation they would lie ~0.5 box apart).
@@ -35,7 +37,7 @@ fn particles_are_stored_near_their_neighbours() {
 #[test]
 fn the_h_solve_mostly_takes_one_iteration() {
     let scene = common::scene("sedov.toml", 2000);
-    let rate = simulation::step_rate(&scene, None).unwrap();
+    let rate = simulation::step_rate(&scene, Arc::new(Alone), None).unwrap();
     assert_eq!(rate.time, scene.end_time);
     assert!(
         rate.h_iterations_per_particle_step < 1.3,
@@ -47,7 +49,7 @@ fn the_h_solve_mostly_takes_one_iteration() {
 #[test]
 fn a_bench_counts_its_steps() {
     let scene = common::scene("bench_box2d.toml", 4096);
-    let rate = simulation::step_rate(&scene, Some(5)).unwrap();
+    let rate = simulation::step_rate(&scene, Arc::new(Alone), Some(5)).unwrap();
     assert_eq!((rate.particles, rate.steps), (4096, 5));
     let expected = (4096 * 5) as f64 / rate.seconds;
     assert!((rate.particle_steps_per_second - expected).abs() <= 1e-9 * expected);

@@ -406,7 +406,10 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     let vtk = !cli.no_vtk;
-    if !matches!(cli.command, Some(Command::Run { .. })) {
+    if !matches!(
+        cli.command,
+        Some(Command::Run { .. } | Command::Bench { .. })
+    ) {
         processes::refuse_many()?;
     }
     match cli.command {
@@ -475,16 +478,13 @@ fn run(cli: Cli) -> Result<()> {
             step_mode,
             threads,
         }) => {
-            let mut scene = load_scene(&path, particles)?;
-            if let Some(mode) = step_mode {
-                scene.time_step.mode = mode;
-                simulation::check_scene(&scene, &path).context("--step-mode")?;
-            }
-            let rate = simulation::with_threads(threads.threads, || {
-                simulation::step_rate(&scene, steps)
-            })??;
-            println!("{}", serde_json::to_string_pretty(&rate)?);
-            Ok(())
+            let ranks = processes::start()?;
+            let result = bench_scene(
+                &path,
+                (particles, steps, step_mode, threads.threads),
+                &ranks,
+            );
+            processes::end(result, &*ranks)
         }
     }
 }
@@ -637,6 +637,33 @@ fn run_scene(
     println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
     for warning in &outcome.summary.warnings {
         eprintln!("warning: {warning}");
+    }
+    Ok(())
+}
+
+/// `study bench`: the scene's step rate (with `--particles`, `--steps` and
+/// `--step-mode`) on `threads`, its pair passes shared among `ranks`, of
+/// which the first prints it.
+fn bench_scene(
+    path: &Path,
+    (particles, steps, step_mode, threads): (
+        Option<usize>,
+        Option<u64>,
+        Option<StepMode>,
+        Option<usize>,
+    ),
+    ranks: &Arc<dyn Ranks>,
+) -> Result<()> {
+    let mut scene = load_scene(path, particles)?;
+    if let Some(mode) = step_mode {
+        scene.time_step.mode = mode;
+        simulation::check_scene(&scene, path).context("--step-mode")?;
+    }
+    let rate = simulation::with_threads(threads, || {
+        simulation::step_rate(&scene, Arc::clone(ranks), steps)
+    })??;
+    if ranks.rank() == 0 {
+        println!("{}", serde_json::to_string_pretty(&rate)?);
     }
     Ok(())
 }
