@@ -3,9 +3,9 @@
 //! others.
 //!
 //! Every process holds every particle (replicated data). The particles are
-//! cut, in the solver's order (the neighbour list's cells, a space-filling
-//! order), into one contiguous segment per process, balanced by the pairs
-//! each particle interacts with. A process evaluates the density and force
+//! cut, in their order (the initial arrangement's Morton order, which the
+//! particles leave as they move), into one contiguous segment per process,
+//! balanced by the pairs each particle interacts with. A process evaluates the density and force
 //! passes of its own segment only, then sends that segment's results to
 //! every other. Everything else of a step (the neighbour list, the
 //! leapfrog, the EOS, the effects' own passes, the time step, the totals

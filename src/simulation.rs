@@ -631,7 +631,8 @@ pub struct StepRate {
     /// `study bench` is.
     pub peak_memory_bytes: Option<u64>,
     pub bytes_per_particle: Option<f64>,
-    /// How the pair passes were shared among processes (none on one).
+    /// How the pair passes were shared among processes while stepping
+    /// (none on one).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub decomposition: Option<DecompositionReport>,
 }
@@ -665,6 +666,7 @@ fn step_rate_in<const D: usize>(
     memory::reset_peak();
     let before = solver.timings();
     let builds_before = solver.neighbor_list_builds();
+    let decomposition_before = solver.decomposition();
     let started = Instant::now();
     match steps {
         Some(steps) => {
@@ -694,6 +696,9 @@ fn step_rate_in<const D: usize>(
         bytes_per_particle: peak_memory_bytes
             .zip(resident_before)
             .map(|(peak, before)| peak.saturating_sub(before) as f64 / particles as f64),
-        decomposition: solver.decomposition(),
+        decomposition: solver
+            .decomposition()
+            .zip(decomposition_before)
+            .map(|(now, before)| now.since(&before)),
     })
 }

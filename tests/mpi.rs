@@ -28,7 +28,7 @@ fn mpirun(ranks: usize, args: &[&str]) -> Command {
     command
 }
 
-fn run_to_end(mut command: Command) -> Output {
+fn run_to_end(command: &mut Command) -> Output {
     command
         .output()
         .expect("mpirun starts (is OpenMPI installed?)")
@@ -63,7 +63,7 @@ fn same_bits_under_mpirun(path: &Path, particles: usize) {
     let folder = tempfile::tempdir().unwrap();
     for ranks in 1..=4 {
         let out = folder.path().join(format!("np{ranks}"));
-        let output = run_to_end(mpirun(
+        let output = run_to_end(&mut mpirun(
             ranks,
             &[
                 "run",
@@ -136,7 +136,7 @@ fn a_bad_scene_stops_every_process_with_one_message() {
         .join("tests/bad_inputs/adaptive_h_tolerance_zero.toml");
     let folder = tempfile::tempdir().unwrap();
     let started = Instant::now();
-    let output = run_to_end(mpirun(
+    let output = run_to_end(&mut mpirun(
         3,
         &[
             "run",
@@ -208,7 +208,7 @@ fn a_wall_clock_limit_stops_every_process_together() {
     let limited = "courant = 0.3\nmax_wall_seconds = 1.0";
     let path = scene_with(folder.path(), "sedov.toml", "courant", limited);
     let started = Instant::now();
-    let output = run_to_end(mpirun(
+    let output = run_to_end(&mut mpirun(
         2,
         &[
             "run",
@@ -227,5 +227,96 @@ fn a_wall_clock_limit_stops_every_process_together() {
         stderr.matches("max_wall_seconds reached").count(),
         1,
         "{stderr}"
+    );
+}
+
+/// A one-variant study of the walled tube in `dir`.
+fn write_study(dir: &Path) -> PathBuf {
+    let scene = studies().join("sod.toml");
+    let text = format!(
+        "name = \"shared\"\ntitle = \"shared Sod\"\nscene = {:?}\n\
+         counts = [400, 800]\nquick_counts = [400, 800]\nquantities = [\"rho\"]\n\
+         [[variants]]\nname = \"cubic\"\nset = {{ \"kernel.kind\" = \"cubic\" }}\n\
+         [gate]\nmin_order = {{ rho = 0.5 }}\nmax_energy_error = 1e-3\n",
+        scene.to_string_lossy()
+    );
+    let path = dir.join("shared.study.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_sweeps_case_shared_among_processes_is_the_case_run_on_one() {
+    let (one, many) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (alone, shared) = (write_study(one.path()), write_study(many.path()));
+    let study = |dir: &Path| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_study"));
+        command.current_dir(dir);
+        command
+    };
+    let listed = study(one.path())
+        .args(["sweep", alone.to_str().unwrap(), "--list"])
+        .output()
+        .unwrap();
+    let ids = String::from_utf8(listed.stdout).unwrap();
+    let id = ids.lines().last().expect("the study's cases");
+    let on_one = study(one.path())
+        .args(["sweep", alone.to_str().unwrap(), "--case", id, "--no-vtk"])
+        .output()
+        .unwrap();
+    assert!(
+        on_one.status.success(),
+        "{}",
+        String::from_utf8_lossy(&on_one.stderr)
+    );
+    let mut on_three = mpirun(
+        3,
+        &["sweep", shared.to_str().unwrap(), "--case", id, "--no-vtk"],
+    );
+    let output = run_to_end(on_three.current_dir(many.path()));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let case = |dir: &Path| dir.join("reports/shared/cases").join(id);
+    let snapshots = |dir: &Path| {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(case(dir))
+            .unwrap()
+            .map(|entry| entry.unwrap().path())
+            .filter(|path| path.extension().is_some_and(|ext| ext == "csv"))
+            .collect();
+        files.sort();
+        files
+    };
+    let (expected, got) = (snapshots(one.path()), snapshots(many.path()));
+    assert!(!expected.is_empty());
+    assert_eq!(expected.len(), got.len());
+    for (expected, got) in expected.iter().zip(&got) {
+        assert!(
+            std::fs::read(expected).unwrap() == std::fs::read(got).unwrap(),
+            "{} differs",
+            got.display()
+        );
+    }
+    // run again, the case is kept: every process reuses it, and one says so
+    let again = run_to_end(
+        mpirun(
+            3,
+            &["sweep", shared.to_str().unwrap(), "--case", id, "--no-vtk"],
+        )
+        .current_dir(many.path()),
+    );
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let said = String::from_utf8_lossy(&again.stdout).to_string()
+        + &String::from_utf8_lossy(&again.stderr);
+    assert_eq!(
+        said.matches("kept from an earlier run").count(),
+        1,
+        "{said}"
     );
 }

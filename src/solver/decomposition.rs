@@ -43,6 +43,19 @@ pub struct DecompositionReport {
     pub exchange_seconds: f64,
 }
 
+impl DecompositionReport {
+    /// The exchanges since `earlier` (the cut as it is now).
+    pub fn since(&self, earlier: &Self) -> Self {
+        Self {
+            rebalances: self.rebalances - earlier.rebalances,
+            bytes_received: self.bytes_received - earlier.bytes_received,
+            exchanges: self.exchanges - earlier.exchanges,
+            exchange_seconds: self.exchange_seconds - earlier.exchange_seconds,
+            ..self.clone()
+        }
+    }
+}
+
 impl Decomposition {
     /// `n` particles of equal work among `ranks` processes.
     pub(super) fn new(n: usize, ranks: usize) -> Self {
@@ -90,7 +103,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// in place is out of balance. Every process cuts alike, from the same
     /// list.
     pub(super) fn balance(&mut self, n: usize) {
-        if self.config.ranks.size() == 1 {
+        if !self.shared() {
             return;
         }
         let list = self.neighbors.as_ref().expect("just built");

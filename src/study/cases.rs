@@ -7,12 +7,14 @@ use super::{CaseResult, Study, StudyError, StudyOutcome, Variant};
 
 use crate::exact::reference::Level;
 use crate::exact::Reference;
+use crate::ranks::{Alone, Ranks, Reduce};
 use crate::scene::Scene;
 use crate::simulation::case_store;
 use crate::simulation::{self, RunError, RunOutcome, Summary};
 use crate::snapshot::Snapshot;
 use crate::vtk::{self};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Particles and the exact solution along the profile coordinate at one time.
 #[derive(Clone, Debug, PartialEq)]
@@ -180,16 +182,19 @@ pub fn select<'a>(
     }
 }
 
-/// Runs (or reuses) the selected cases, keeping each in the cases' folder;
-/// `report` then assembles the sweep once every case is there.
+/// Runs (or reuses) the selected cases, keeping each in the cases' folder,
+/// each run shared among the processes `ranks` (the first claims, reads
+/// and writes the case); `report` then assembles the sweep once every case
+/// is there.
 pub fn run_cases(
     study: &Study,
     options: &SweepOptions,
     selection: &Selection,
+    ranks: &Arc<dyn Ranks>,
 ) -> Result<(), StudyError> {
     let cases = select(study, options.tier, selection)?;
     for (k, case) in cases.iter().enumerate() {
-        run_or_reuse(study, case, (k + 1, cases.len()), options)?;
+        run_or_reuse(study, case, (k + 1, cases.len()), options, ranks)?;
     }
     Ok(())
 }
@@ -197,8 +202,9 @@ pub fn run_cases(
 /// Runs (or reuses) every case of the sweep and fits what they show.
 pub fn sweep(study: &Study, options: &SweepOptions) -> Result<StudyOutcome, StudyError> {
     let total = study.cases(options.tier).len();
+    let alone: Arc<dyn Ranks> = Arc::new(Alone);
     assemble(study, options, |k, case| {
-        run_or_reuse(study, case, (k + 1, total), options)
+        run_or_reuse(study, case, (k + 1, total), options, &alone)
     })
 }
 
@@ -361,8 +367,10 @@ fn run_or_reuse(
     case: &Case,
     place: (usize, usize),
     options: &SweepOptions,
+    ranks: &Arc<dyn Ranks>,
 ) -> Result<RunOutcome, StudyError> {
     let folder = options.out.join("cases").join(&case.id);
+    let first = ranks.rank() == 0;
     let label = format!(
         "{} {} {}",
         study.spec.name,
@@ -370,8 +378,14 @@ fn run_or_reuse(
         case.point.label()
     );
     let (k, n) = place;
+    // the first process speaks for all
+    let progress = |event: Progress| {
+        if first {
+            (options.progress)(event)
+        }
+    };
     let finished = |summary: &Summary, reused| {
-        (options.progress)(Progress::Finished {
+        progress(Progress::Finished {
             case: k,
             cases: n,
             label: &label,
@@ -379,17 +393,19 @@ fn run_or_reuse(
             reused,
         })
     };
-    let _claim = case_store::claim(&folder)?;
-    if let Some(kept) = case_store::read(&folder, &case.scene) {
+    let (_claim, kept) = claim_or_reuse(&folder, &case.scene, &**ranks)?;
+    if let Some(kept) = kept {
         finished(&kept.summary, true);
         return Ok(kept);
     }
-    // the case is ours to run: what a writer killed here left half-written goes
-    crate::io::remove_stale_temporaries(&folder);
+    if first {
+        // the case is ours to run: what a writer killed here left half-written goes
+        crate::io::remove_stale_temporaries(&folder);
+    }
     let end = case.scene.end_time;
     let outcome = match simulation::with_threads(options.threads, || {
-        simulation::run(&case.scene, &mut |time, steps| {
-            (options.progress)(Progress::Running {
+        simulation::run_shared(&case.scene, Arc::clone(ranks), &mut |time, steps| {
+            progress(Progress::Running {
                 case: k,
                 cases: n,
                 label: &label,
@@ -404,13 +420,52 @@ fn run_or_reuse(
         Err(RunError::Stopped { outcome, .. }) => *outcome,
         Err(error) => return Err(error.into()),
     };
-    // the VTK files before the case store, whose summary marks the case done
-    if options.vtk {
-        vtk::write_series(&folder, &outcome.snapshots)?;
+    if first {
+        // the VTK files before the case store, whose summary marks the case done
+        if options.vtk {
+            vtk::write_series(&folder, &outcome.snapshots)?;
+        }
+        case_store::write(&folder, &outcome)?;
     }
-    case_store::write(&folder, &outcome)?;
     finished(&outcome.summary, false);
     Ok(outcome)
+}
+
+/// The first process's claim on the case in `folder` (held while it runs),
+/// and the case kept there if it is finished already, as every process
+/// reads it: the first decides, so that all of them run it or none does.
+fn claim_or_reuse(
+    folder: &Path,
+    scene: &Scene,
+    ranks: &dyn Ranks,
+) -> Result<(Option<std::fs::File>, Option<RunOutcome>), StudyError> {
+    const RUN: u64 = 0;
+    const KEPT: u64 = 1;
+    const UNCLAIMED: u64 = 2;
+    let claim = (ranks.rank() == 0).then(|| case_store::claim(folder));
+    let kept = match &claim {
+        Some(Ok(_)) => case_store::read(folder, scene),
+        _ => None,
+    };
+    let mut decision = [match (&claim, &kept) {
+        (Some(Err(_)), _) => UNCLAIMED,
+        (_, Some(_)) => KEPT,
+        _ => RUN,
+    }];
+    ranks.combine(&mut decision, Reduce::Max);
+    let claim = claim.transpose()?;
+    match decision[0] {
+        RUN => Ok((claim, None)),
+        KEPT => match kept.or_else(|| case_store::read(folder, scene)) {
+            Some(kept) => Ok((claim, Some(kept))),
+            None => Err(StudyError::Unshared {
+                case: folder.to_path_buf(),
+            }),
+        },
+        _ => Err(StudyError::Unshared {
+            case: folder.to_path_buf(),
+        }),
+    }
 }
 
 /// Particles and exact solution along the profile coordinate, inside the

@@ -88,6 +88,8 @@ pub enum StudyError {
     Csv { path: PathBuf, cause: csv::Error },
     #[error(transparent)]
     Vtk(#[from] VtkError),
+    #[error("{}: the first process of the run could not claim or read the case", case.display())]
+    Unshared { case: PathBuf },
     #[error("study `{study}` has no case `{id}`; its cases: {}", known.join(", "))]
     UnknownCase {
         study: String,

@@ -399,17 +399,26 @@ fn parse_state(text: &str) -> Result<Primitive, String> {
 
 fn main() {
     if let Err(error) = run(Cli::parse()) {
-        eprintln!("error: {error:#}");
+        // of several processes a launcher started, the first speaks for all
+        if processes::launched_as() == 0 {
+            eprintln!("error: {error:#}");
+        }
         std::process::exit(1);
     }
 }
 
 fn run(cli: Cli) -> Result<()> {
     let vtk = !cli.no_vtk;
-    if !matches!(
-        cli.command,
-        Some(Command::Run { .. } | Command::Bench { .. })
-    ) {
+    // what may be shared among the processes of an MPI job: a run, its
+    // benchmark, and the cases of a sweep (which its report assembles)
+    let shared = match &cli.command {
+        Some(Command::Run { .. } | Command::Bench { .. }) => true,
+        Some(Command::Sweep {
+            case, shard, list, ..
+        }) => (case.is_some() || shard.is_some()) && !list,
+        _ => false,
+    };
+    if !shared {
         processes::refuse_many()?;
     }
     match cli.command {
@@ -447,8 +456,10 @@ fn run(cli: Cli) -> Result<()> {
                         vtk,
                         progress: options.progress,
                     };
-                    study::run_cases(&study, &sweep, &selection)?;
+                    let ranks = processes::start()?;
+                    let ran = study::run_cases(&study, &sweep, &selection, &ranks);
                     progress.finish();
+                    processes::end(ran.map_err(anyhow::Error::from), &*ranks)?;
                 }
                 None => {
                     let (outcome, _) = jobs::sweep(&study, &options)?;
