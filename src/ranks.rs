@@ -5,9 +5,9 @@
 //! Every process holds every particle (replicated data). The particles are
 //! cut, in their order (the initial arrangement's Morton order, which the
 //! particles leave as they move), into one contiguous segment per process,
-//! balanced by the pairs each particle interacts with. A process evaluates the density and force
-//! passes of its own segment only, then sends that segment's results to
-//! every other. Everything else of a step (the neighbour list, the
+//! balanced by the pairs each particle interacts with. A process
+//! evaluates the density and force passes of its own segment only, then
+//! sends that segment's results to every other. Everything else of a step (the neighbour list, the
 //! leapfrog, the EOS, the effects' own passes, the time step, the totals
 //! and the fault checks) is computed by every process from the same
 //! numbers, in the same order, so that it gives the same bits on each: the
@@ -84,11 +84,16 @@ pub struct Segments {
     cuts: Vec<usize>,
 }
 
+/// A particle's work as the cut counts it: at least 1, so that particles
+/// without pairs are shared out too.
+fn weight(work: u64) -> u64 {
+    work.max(1)
+}
+
 impl Segments {
     /// `n` particles cut into `parts` contiguous segments of about equal
-    /// work (`work[i]` for particle i, at least 1 each counted).
+    /// work (`work[i]` for particle i, `weight`).
     pub fn balanced(work: &[u64], parts: usize) -> Self {
-        let weight = |w: u64| w.max(1);
         let total: u64 = work.iter().map(|&w| weight(w)).sum();
         let mut cuts = vec![0; parts + 1];
         let (mut done, mut part) = (0u64, 1);
@@ -129,7 +134,7 @@ impl Segments {
     /// The largest segment's work over the mean segment's (1: balanced).
     pub fn imbalance(&self, work: &[u64]) -> f64 {
         let parts = self.cuts.len() - 1;
-        let of = |k: usize| -> u64 { work[self.of(k)].iter().map(|&w| w.max(1)).sum() };
+        let of = |k: usize| -> u64 { work[self.of(k)].iter().map(|&w| weight(w)).sum() };
         let loads: Vec<u64> = (0..parts).map(of).collect();
         let total: u64 = loads.iter().sum();
         let largest = loads.iter().copied().max().unwrap_or(0);

@@ -1,6 +1,6 @@
 //! The run's particles shared among processes (`crate::ranks`): each
-//! evaluates the pair passes of its own segment, cut along the solver's
-//! particle order and balanced by the pairs each particle interacts with.
+//! evaluates the pair passes of its own segment, cut in the particles'
+//! order and balanced by the pairs each particle interacts with.
 
 use super::Solver;
 use crate::effects::Effect;
@@ -11,7 +11,7 @@ use std::time::Instant;
 
 /// A cut whose largest segment carries more than this over the mean work
 /// is cut again at the next neighbour-list build.
-pub(super) const REBALANCE: f64 = 1.02;
+const REBALANCE: f64 = 1.02;
 
 /// The segments of a run shared among processes, and how well they were
 /// balanced.
@@ -64,7 +64,6 @@ impl Decomposition {
             segments,
             report: DecompositionReport {
                 ranks,
-                rebalances: 0,
                 imbalance: 1.0,
                 worst_imbalance: 1.0,
                 ..DecompositionReport::default()

@@ -454,18 +454,15 @@ fn claim_or_reuse(
     }];
     ranks.combine(&mut decision, Reduce::Max);
     let claim = claim.transpose()?;
-    match decision[0] {
-        RUN => Ok((claim, None)),
-        KEPT => match kept.or_else(|| case_store::read(folder, scene)) {
-            Some(kept) => Ok((claim, Some(kept))),
-            None => Err(StudyError::Unshared {
-                case: folder.to_path_buf(),
-            }),
-        },
-        _ => Err(StudyError::Unshared {
-            case: folder.to_path_buf(),
-        }),
-    }
+    let kept = match decision[0] {
+        RUN => return Ok((claim, None)),
+        KEPT => kept.or_else(|| case_store::read(folder, scene)),
+        _ => None,
+    };
+    let unshared = || StudyError::Unshared {
+        case: folder.to_path_buf(),
+    };
+    kept.map(|kept| (claim, Some(kept))).ok_or_else(unshared)
 }
 
 /// Particles and exact solution along the profile coordinate, inside the

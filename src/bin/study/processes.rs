@@ -43,23 +43,22 @@ pub fn refuse_many() -> Result<()> {
 
 /// The processes of a run: the MPI job's in a build with MPI, else this
 /// one, refusing a launch of several.
-#[cfg(feature = "mpi")]
 pub fn start() -> Result<Arc<dyn Ranks>> {
-    let world = blastsph::ranks::mpi::World::init().map_err(anyhow::Error::msg)?;
-    Ok(Arc::new(world))
-}
-
-/// The processes of a run: the MPI job's in a build with MPI, else this
-/// one, refusing a launch of several.
-#[cfg(not(feature = "mpi"))]
-pub fn start() -> Result<Arc<dyn Ranks>> {
-    if launched_among() > 1 {
-        bail!(
-            "started as {} processes, but this build has no MPI: build it with `cargo build --release --features mpi`",
-            launched_among()
-        );
+    #[cfg(feature = "mpi")]
+    {
+        let world = blastsph::ranks::mpi::World::init().map_err(anyhow::Error::msg)?;
+        Ok(Arc::new(world))
     }
-    Ok(Arc::new(blastsph::ranks::Alone))
+    #[cfg(not(feature = "mpi"))]
+    {
+        let size = launched_among();
+        if size > 1 {
+            bail!(
+                "started as {size} processes, but this build has no MPI: build it with `cargo build --release --features mpi`"
+            );
+        }
+        Ok(Arc::new(blastsph::ranks::Alone))
+    }
 }
 
 /// How a shared run ends: as it is on one process; on several, the first
