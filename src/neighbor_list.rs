@@ -10,6 +10,7 @@ use crate::neighbors::CellGrid;
 use crate::particles::SWEEP;
 use crate::space::Vector;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// Consecutive particles whose rows one task gathers into one buffer.
 const BLOCK: usize = 256;
@@ -24,16 +25,34 @@ pub struct NeighborList<const D: usize> {
     /// How far each particle moved since the build, and the farthest any did.
     moved: Vec<f64>,
     farthest: f64,
-    /// Row i is `index[start[i]..start[i + 1]]`.
+    /// The first particle with a row: rows are kept for
+    /// `first..first + start.len() - 1`, row i being
+    /// `index[start[i - first]..start[i - first + 1]]`.
+    first: usize,
     start: Vec<usize>,
     index: Vec<u32>,
 }
 
 impl<const D: usize> NeighborList<D> {
-    /// Rows for `positions`, each particle gathering within `reach[i]`.
+    /// Rows for every one of `positions`, each particle gathering within
+    /// `reach[i]`.
     pub fn build(positions: &[Vector<D>], domain: &Domain<D>, reach: Vec<f64>) -> Self {
         let n = positions.len();
+        Self::build_rows(positions, domain, reach, 0..n)
+    }
+
+    /// The rows of the particles in `rows` only, each as the list of every
+    /// particle has it (same entries, same order), for a process that
+    /// evaluates those particles alone.
+    pub fn build_rows(
+        positions: &[Vector<D>],
+        domain: &Domain<D>,
+        reach: Vec<f64>,
+        rows: Range<usize>,
+    ) -> Self {
+        let n = positions.len();
         assert_eq!(reach.len(), n);
+        assert!(rows.end <= n);
         let mut typical = reach.clone();
         let cell_size = if n == 0 {
             1.0
@@ -41,8 +60,9 @@ impl<const D: usize> NeighborList<D> {
             *typical.select_nth_unstable_by(n / 2, f64::total_cmp).1
         };
         let grid = CellGrid::build(positions, domain, cell_size);
-        let blocks = n.div_ceil(BLOCK);
-        let block = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
+        let first = rows.start;
+        let blocks = rows.len().div_ceil(BLOCK);
+        let block = |b: usize| first + b * BLOCK..(first + (b + 1) * BLOCK).min(rows.end);
         let gathered: Vec<Rows<u32>> = (0..blocks)
             .into_par_iter()
             .map(|b| {
@@ -58,34 +78,51 @@ impl<const D: usize> NeighborList<D> {
                 rows.finished()
             })
             .collect();
-        let gathered_row = |i: usize| gathered[i / BLOCK].row(i % BLOCK);
+        let gathered_row = |i: usize| gathered[(i - first) / BLOCK].row((i - first) % BLOCK);
         // Pairs that only j's reach covers (reach_i ≤ r < reach_j) are handed
         // over from j's row; only a reach beyond the narrowest can have any.
         // r is worked out again as the grid did (the rows keep no distances:
-        // in 3D they would treble the list's peak memory).
-        let narrowest = reach.iter().cloned().fold(f64::INFINITY, f64::min);
+        // in 3D they would treble the list's peak memory). A j whose row is
+        // not built is gathered here, if its reach meets a cell of the rows'.
+        let narrowest = reach[rows.clone()]
+            .iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min);
+        let held = grid.cells_holding(&positions[rows.clone()]);
         let mut handed_over: Vec<(u32, u32)> = (0..n)
             .into_par_iter()
             .with_min_len(BLOCK)
             .filter(|&j| reach[j] > narrowest)
-            .flat_map_iter(|j| {
-                let reach = &reach;
-                gathered_row(j)
-                    .iter()
-                    .filter(move |&&i| {
-                        let x_i = &positions[i as usize];
-                        let r = domain.separation(&positions[j], x_i).norm_squared().sqrt();
-                        r >= reach[i as usize]
-                    })
-                    .map(move |&i| (i, j as u32))
+            .fold(Vec::new, |mut pairs, j| {
+                let mut hand_over = |i: usize, r: f64| {
+                    if rows.contains(&i) && r >= reach[i] {
+                        pairs.push((i as u32, j as u32));
+                    }
+                };
+                let x_j = &positions[j];
+                if rows.contains(&j) {
+                    for &i in gathered_row(j) {
+                        let i = i as usize;
+                        let r = domain.separation(x_j, &positions[i]).norm_squared().sqrt();
+                        hand_over(i, r);
+                    }
+                } else if grid.meets(x_j, reach[j], &held) {
+                    grid.for_each_within(positions, domain, x_j, reach[j], |i, _, r| {
+                        if i != j {
+                            hand_over(i, r);
+                        }
+                    });
+                }
+                pairs
             })
+            .flatten_iter()
             .collect();
         handed_over.par_sort_unstable();
         let rows: Vec<Rows<u32>> = (0..blocks)
             .into_par_iter()
             .map(|b| {
                 let mut rows = Rows::new();
-                let mut next = handed_over.partition_point(|&(i, _)| (i as usize) < b * BLOCK);
+                let mut next = handed_over.partition_point(|&(i, _)| (i as usize) < block(b).start);
                 for i in block(b) {
                     rows.entries.extend_from_slice(gathered_row(i));
                     while next < handed_over.len() && handed_over[next].0 as usize == i {
@@ -98,7 +135,7 @@ impl<const D: usize> NeighborList<D> {
             })
             .collect();
         drop(gathered); // before the rows are joined: the list's peak memory
-        let mut start = Vec::with_capacity(n + 1);
+        let mut start = Vec::with_capacity(blocks * BLOCK + 1);
         start.push(0);
         let mut index = Vec::with_capacity(rows.iter().map(|r| r.entries.len()).sum());
         for block in rows {
@@ -111,6 +148,7 @@ impl<const D: usize> NeighborList<D> {
             moved: vec![0.0; n],
             farthest: 0.0,
             reach,
+            first,
             start,
             index,
         }
@@ -178,7 +216,13 @@ impl<const D: usize> NeighborList<D> {
     /// Particle i's candidates: everything within its radius, and more.
     #[inline]
     pub fn candidates(&self, i: usize) -> &[u32] {
-        &self.index[self.start[i]..self.start[i + 1]]
+        let k = i - self.first;
+        &self.index[self.start[k]..self.start[k + 1]]
+    }
+
+    /// The particles whose rows were built.
+    pub fn rows(&self) -> Range<usize> {
+        self.first..self.first + self.start.len() - 1
     }
 
     /// Particle i's candidates j with x_i − x_j and |x_i − x_j| at `positions`.

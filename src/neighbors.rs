@@ -126,6 +126,23 @@ impl<const D: usize> CellGrid<D> {
         });
     }
 
+    /// Which cells hold any of `positions`.
+    pub fn cells_holding(&self, positions: &[Vector<D>]) -> Vec<bool> {
+        let mut held = vec![false; self.cell_start.len() - 1];
+        for x in positions {
+            held[self.cell_of(x)] = true;
+        }
+        held
+    }
+
+    /// Whether a point within `radius` of `center` may lie in a cell
+    /// marked in `cells` (one of `cells_holding`).
+    pub fn meets(&self, center: &Vector<D>, radius: f64, cells: &[bool]) -> bool {
+        let mut met = false;
+        self.for_each_cell_near(center, radius, |cell| met |= cells[cell]);
+        met
+    }
+
     /// Calls `visit(cell)` once for every cell that may hold a point within
     /// `radius` of `center`.
     fn for_each_cell_near(&self, center: &Vector<D>, radius: f64, mut visit: impl FnMut(usize)) {

@@ -2,9 +2,9 @@
 //! evaluates the pair passes of its own segment, cut in the particles'
 //! order and balanced by the pairs each particle interacts with.
 
-use super::Solver;
+use super::{Solver, StepMode};
 use crate::effects::Effect;
-use crate::ranks::{Reduce, Segments};
+use crate::ranks::{bytes_of, Reduce, Segments};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::time::Instant;
@@ -35,8 +35,8 @@ pub struct DecompositionReport {
     pub worst_imbalance: f64,
     /// The passes' results this process received from the others.
     pub bytes_received: u64,
-    /// The exchanges of the passes' results: one per density sweep and
-    /// one per force pass.
+    /// The exchanges: one per density sweep and one per force pass (their
+    /// results), and one per neighbour-list build (its rows' lengths).
     pub exchanges: u64,
     /// The seconds this process spent in them, waiting for the slowest
     /// segment included.
@@ -97,26 +97,59 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         }
     }
 
+    /// Whether this process builds the neighbour-list rows of its own
+    /// segment alone: where every evaluation is shared (with global steps;
+    /// individual steps evaluate on every process, from the set-up's list on).
+    pub(super) fn rows_per_segment(&self) -> bool {
+        self.shared() && self.config.time_step.mode == StepMode::Global
+    }
+
+    /// The neighbour-list rows this process builds, of `len` particles the
+    /// first `n` of which are real: its own segment's if per segment (a
+    /// segment cut anew by count if the real particles are not those it
+    /// was cut for), else every particle's.
+    pub(super) fn rows(&mut self, n: usize, len: usize) -> Range<usize> {
+        if !self.rows_per_segment() {
+            return 0..len;
+        }
+        if self.decomposition.segments.len() != n {
+            self.decomposition.segments = Segments::balanced(&vec![1; n], self.config.ranks.size());
+        }
+        self.own(n)
+    }
+
     /// After a neighbour-list build: the first `n` particles (the real
     /// ones) cut again by the pairs each now interacts with, where the cut
-    /// in place is out of balance. Every process cuts alike, from the same
-    /// list.
-    pub(super) fn balance(&mut self, n: usize) {
+    /// in place is out of balance. Every process cuts alike, from the
+    /// lengths of every row, which each process sends of its own. Returns
+    /// whether it cut anew (the rows built are then another segment's).
+    pub(super) fn balance(&mut self, n: usize) -> bool {
         if !self.shared() {
-            return;
+            return false;
         }
+        let started = Instant::now();
         let list = self.neighbors.as_ref().expect("just built");
-        let work: Vec<u64> = (0..n).map(|i| list.candidates(i).len() as u64).collect();
-        let decomposition = &mut self.decomposition;
+        let (ranks, decomposition) = (&*self.config.ranks, &mut self.decomposition);
+        let mut lengths = vec![0u32; n];
+        for i in list.rows() {
+            lengths[i] = list.candidates(i).len() as u32;
+        }
+        let received = decomposition
+            .segments
+            .share(ranks, &mut [bytes_of(&mut lengths, n)]);
+        decomposition.exchanged(received, started);
+        let work: Vec<u64> = lengths.into_iter().map(u64::from).collect();
         let mut imbalance = decomposition.segments.imbalance(&work);
-        if imbalance > REBALANCE || decomposition.segments.len() != n {
-            decomposition.segments = Segments::balanced(&work, self.config.ranks.size());
+        let cut = imbalance > REBALANCE;
+        if cut {
+            decomposition.segments = Segments::balanced(&work, ranks.size());
             decomposition.report.rebalances += 1;
             imbalance = decomposition.segments.imbalance(&work);
         }
         let report = &mut decomposition.report;
         report.imbalance = imbalance;
         report.worst_imbalance = report.worst_imbalance.max(imbalance);
+        cut
     }
 
     /// Whether the wall-clock limit is `past` on any process (each reads

@@ -278,14 +278,19 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// smoothing length `h_covered[i]` for each particle, and the first
     /// `n` (the real ones) shared anew among processes if need be.
     pub(super) fn rebuild_neighbors(&mut self, h_covered: Vec<f64>, n: usize) {
-        let reach = h_covered.into_iter().map(|h| self.reach(h)).collect();
-        self.neighbors = Some(crate::neighbor_list::NeighborList::build(
-            &self.particles.x,
-            &self.config.domain,
-            reach,
-        ));
+        let reach: Vec<f64> = h_covered.into_iter().map(|h| self.reach(h)).collect();
+        let build = |solver: &mut Self, reach| {
+            let rows = solver.rows(n, solver.particles.len());
+            let list =
+                NeighborList::build_rows(&solver.particles.x, &solver.config.domain, reach, rows);
+            solver.neighbors = Some(list);
+        };
+        build(self, reach.clone());
         self.neighbor_list_builds += 1;
-        self.balance(n);
+        if self.balance(n) && self.rows_per_segment() {
+            // the same list, with the rows of the particles now this process's
+            build(self, reach);
+        }
     }
 
     /// Whether the kept list still covers every support grown by `H_GROWTH`.

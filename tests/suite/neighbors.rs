@@ -571,6 +571,18 @@ fn check_neighbor_list<const D: usize>(
         pairs > 5 * n && one_sided > n / 10,
         "{label}: too few pairs to test"
     );
+    // A segment's rows alone (a process's) are the whole list's, in order.
+    for rows in [0..n / 3, n / 3..n / 2 + 7, n - 1..n, n / 2..n / 2] {
+        let segment = NeighborList::build_rows(&positions, &domain, reach.clone(), rows.clone());
+        assert_eq!(segment.rows(), rows);
+        for i in rows {
+            assert_eq!(
+                segment.candidates(i),
+                list.candidates(i),
+                "{label}: row {i} of a segment"
+            );
+        }
+    }
 
     // A small motion: every particle within `radius(i)` of i now is still in its row.
     let step = 0.1 * typical_reach * shortest;
