@@ -83,7 +83,7 @@ impl<const D: usize> NeighborList<D> {
         // over from j's row; only a reach beyond the narrowest can have any.
         // r is worked out again as the grid did (the rows keep no distances:
         // in 3D they would treble the list's peak memory). A j whose row is
-        // not built is gathered here, if its reach meets a cell of the rows'.
+        // not built is gathered here, from the cells that hold the rows' particles.
         let narrowest = reach[rows.clone()]
             .iter()
             .cloned()
@@ -106,11 +106,10 @@ impl<const D: usize> NeighborList<D> {
                         let r = domain.separation(x_j, &positions[i]).norm_squared().sqrt();
                         hand_over(i, r);
                     }
-                } else if grid.meets(x_j, reach[j], &held) {
-                    grid.for_each_within(positions, domain, x_j, reach[j], |i, _, r| {
-                        if i != j {
-                            hand_over(i, r);
-                        }
+                } else {
+                    let sphere = (x_j, reach[j]);
+                    grid.for_each_within_held(positions, domain, sphere, &held, |i, _, r| {
+                        hand_over(i, r)
                     });
                 }
                 pairs

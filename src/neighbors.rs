@@ -110,10 +110,37 @@ impl<const D: usize> CellGrid<D> {
         domain: &Domain<D>,
         center: &Vector<D>,
         radius: f64,
+        found: impl FnMut(usize, &Vector<D>, f64),
+    ) {
+        self.for_each_within_cells(positions, domain, (center, radius), |_| true, found);
+    }
+
+    /// `for_each_within`, among the particles of the cells marked in
+    /// `cells` (one of `cells_holding`) alone.
+    pub fn for_each_within_held(
+        &self,
+        positions: &[Vector<D>],
+        domain: &Domain<D>,
+        (center, radius): (&Vector<D>, f64),
+        cells: &[bool],
+        found: impl FnMut(usize, &Vector<D>, f64),
+    ) {
+        self.for_each_within_cells(positions, domain, (center, radius), |c| cells[c], found);
+    }
+
+    fn for_each_within_cells(
+        &self,
+        positions: &[Vector<D>],
+        domain: &Domain<D>,
+        (center, radius): (&Vector<D>, f64),
+        searched: impl Fn(usize) -> bool,
         mut found: impl FnMut(usize, &Vector<D>, f64),
     ) {
         let radius2 = radius * radius;
         self.for_each_cell_near(center, radius, |cell| {
+            if !searched(cell) {
+                return;
+            }
             let members =
                 &self.sorted[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize];
             for &j in members {
@@ -133,14 +160,6 @@ impl<const D: usize> CellGrid<D> {
             held[self.cell_of(x)] = true;
         }
         held
-    }
-
-    /// Whether a point within `radius` of `center` may lie in a cell
-    /// marked in `cells` (one of `cells_holding`).
-    pub fn meets(&self, center: &Vector<D>, radius: f64, cells: &[bool]) -> bool {
-        let mut met = false;
-        self.for_each_cell_near(center, radius, |cell| met |= cells[cell]);
-        met
     }
 
     /// Calls `visit(cell)` once for every cell that may hold a point within

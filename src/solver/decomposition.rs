@@ -33,6 +33,12 @@ pub struct DecompositionReport {
     pub imbalance: f64,
     /// The largest such imbalance the run stepped with.
     pub worst_imbalance: f64,
+    /// The real particles of other segments that this process's rows name,
+    /// at the latest neighbour-list build: the halo a process holding its
+    /// own particles alone would receive copies of.
+    pub halo: u64,
+    /// The largest such halo, over the run.
+    pub largest_halo: u64,
     /// The passes' results this process received from the others.
     pub bytes_received: u64,
     /// The exchanges: one per density sweep and one per force pass (their
@@ -150,6 +156,24 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         report.imbalance = imbalance;
         report.worst_imbalance = report.worst_imbalance.max(imbalance);
         cut
+    }
+
+    /// Books the halo of the rows just built: the distinct real particles
+    /// beyond this process's segment that they name.
+    pub(super) fn measure_halo(&mut self, n: usize) {
+        let list = self.neighbors.as_ref().expect("just built");
+        let own = list.rows();
+        let mut named = vec![false; n];
+        for i in own.clone() {
+            for j in list.candidates(i).iter().map(|&j| j as usize) {
+                if j < n && !own.contains(&j) {
+                    named[j] = true;
+                }
+            }
+        }
+        let report = &mut self.decomposition.report;
+        report.halo = named.iter().filter(|&&named| named).count() as u64;
+        report.largest_halo = report.largest_halo.max(report.halo);
     }
 
     /// Whether the wall-clock limit is `past` on any process (each reads

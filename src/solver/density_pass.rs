@@ -287,9 +287,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         };
         build(self, reach.clone());
         self.neighbor_list_builds += 1;
-        if self.balance(n) && self.rows_per_segment() {
+        let per_segment = self.rows_per_segment();
+        if self.balance(n) && per_segment {
             // the same list, with the rows of the particles now this process's
             build(self, reach);
+        }
+        if per_segment {
+            self.measure_halo(n);
         }
     }
 

@@ -9,6 +9,7 @@ use blastsph::output;
 use blastsph::ranks::{Ranks, Reduce};
 use blastsph::scene::Scene;
 use blastsph::simulation;
+use blastsph::solver::DecompositionReport;
 use std::sync::{Arc, Barrier, Mutex};
 
 /// What the threads of one run exchange through.
@@ -73,9 +74,9 @@ impl Ranks for ThreadRank {
     }
 }
 
-/// The final snapshot (CSV) and energy error of `scene` shared among
+/// The final snapshot (CSV), energy error and cut of `scene` shared among
 /// `size` threads, one each, as every thread computed it.
-fn shared_run(scene: &Scene, size: usize) -> Vec<(Vec<u8>, f64)> {
+fn shared_run(scene: &Scene, size: usize) -> Vec<(Vec<u8>, f64, DecompositionReport)> {
     let exchange = Arc::new(Exchange {
         size,
         barrier: Barrier::new(size),
@@ -96,14 +97,12 @@ fn shared_run(scene: &Scene, size: usize) -> Vec<(Vec<u8>, f64)> {
                     .expect("a pool of one thread")
                     .expect("the scene runs");
                     let decomposition = outcome.summary.decomposition.clone();
-                    if size > 1 {
-                        let decomposition = decomposition.expect("a shared run reports its cut");
-                        assert_eq!(decomposition.ranks, size);
-                        assert!(decomposition.imbalance <= 1.05, "{decomposition:?}");
-                    }
+                    let decomposition = decomposition.expect("a shared run reports its cut");
+                    assert_eq!(decomposition.ranks, size);
+                    assert!(decomposition.imbalance <= 1.05, "{decomposition:?}");
                     let last = outcome.snapshots.last().expect("the end time");
                     let csv = output::snapshot_csv(last).expect("a snapshot writes");
-                    (csv, outcome.summary.energy_error)
+                    (csv, outcome.summary.energy_error, decomposition)
                 })
             })
             .collect();
@@ -119,7 +118,7 @@ fn same_bits_on_any_count(scene: &Scene) {
         .expect("the scene runs");
     let expected = output::snapshot_csv(alone.snapshots.last().unwrap()).unwrap();
     for size in 2..=4 {
-        for (rank, (csv, energy_error)) in shared_run(scene, size).into_iter().enumerate() {
+        for (rank, (csv, energy_error, _)) in shared_run(scene, size).into_iter().enumerate() {
             assert!(
                 csv == expected,
                 "{}: rank {rank} of {size} ends with other numbers than one process",
@@ -150,6 +149,24 @@ fn a_periodic_3d_box_gives_the_same_bits_on_any_number_of_processes() {
     let mut box3d = scene("bench_box3d.toml", 4096);
     box3d.end_time = 0.05;
     same_bits_on_any_count(&box3d);
+}
+
+#[test]
+fn a_segments_halo_is_the_layers_its_rows_reach_across_the_cut() {
+    // 16³ particles of a periodic box in two half-boxes: each segment's
+    // rows reach the two or three layers of the other half beyond each
+    // of its two faces (a support of 2.4 spacings and its skin)
+    let mut box3d = scene("bench_box3d.toml", 4096);
+    box3d.end_time = 1e-3;
+    for (rank, (_, _, cut)) in shared_run(&box3d, 2).into_iter().enumerate() {
+        let layer = 16 * 16;
+        assert!(
+            (4 * layer..=6 * layer).contains(&(cut.halo as usize)),
+            "rank {rank}: halo of {} particles",
+            cut.halo
+        );
+        assert!(cut.largest_halo >= cut.halo);
+    }
 }
 
 #[test]
