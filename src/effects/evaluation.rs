@@ -5,10 +5,12 @@
 //! only those whose step ends now, each after its own step.
 
 use crate::particles;
+use crate::ranks::{Ranks, Reduce};
+use std::ops::Range;
 use std::time::Instant;
 
 /// When and for whom the rates are evaluated.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy)]
 pub struct Evaluation<'a> {
     /// The time of the evaluation.
     pub t: f64,
@@ -17,6 +19,9 @@ pub struct Evaluation<'a> {
     /// whose pass is long (the kinetics' substeps) skips its remaining work
     /// after it, and the solver then stops the run.
     deadline: Option<Instant>,
+    /// Where the evaluation is shared among processes: the particles this
+    /// process owns, and the processes.
+    shared: Option<(usize, usize, &'a dyn Ranks)>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -41,6 +46,7 @@ impl<'a> Evaluation<'a> {
             t,
             since: Since::All(previous),
             deadline: None,
+            shared: None,
         }
     }
 
@@ -56,6 +62,7 @@ impl<'a> Evaluation<'a> {
                 read_inactive: &[],
             },
             deadline: None,
+            shared: None,
         }
     }
 
@@ -87,6 +94,34 @@ impl<'a> Evaluation<'a> {
         match self.since {
             Since::All(_) => &[],
             Since::Each { read_inactive, .. } => read_inactive,
+        }
+    }
+
+    /// The evaluation shared among the processes of `ranks`, this one
+    /// owning the particles `own`.
+    pub fn shared_among(self, own: Range<usize>, ranks: &'a dyn Ranks) -> Self {
+        Self {
+            shared: Some((own.start, own.end, ranks)),
+            ..self
+        }
+    }
+
+    /// Whether this process owns particle i: every particle, unless the
+    /// evaluation is shared among processes. An effect whose pass before
+    /// the density pass advances only the particles it owns names the
+    /// fields it advances (`Effect::shared_fields`), which the solver then
+    /// sends to the other processes.
+    #[inline]
+    pub fn owns(&self, i: usize) -> bool {
+        self.shared
+            .is_none_or(|(start, end, _)| (start..end).contains(&i))
+    }
+
+    /// Sums `counts` of the particles each process owns over the processes
+    /// that share the evaluation, so that every process holds the totals.
+    pub fn sum_over_processes(&self, counts: &mut [u64]) {
+        if let Some((_, _, ranks)) = self.shared {
+            ranks.combine(counts, Reduce::Sum);
         }
     }
 

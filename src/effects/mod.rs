@@ -238,6 +238,14 @@ pub trait Effect: Send + Sync {
     ) {
     }
 
+    /// The fields `before_density` advances for the particles the
+    /// evaluation `owns` alone, each as the bytes of the N real particles'
+    /// values (`ranks::bytes_of`): where the evaluation is shared among
+    /// processes, each process advances its own and the solver sends them
+    /// to every other after the pass. An effect that names none advances
+    /// every particle on every process.
+    fn shared_fields<'a>(&'a mut self, _out: &mut Vec<&'a mut [u8]>) {}
+
     /// At each evaluation, after the density pass, with the inactive
     /// particles the force pass reads predicted to its time
     /// (`Evaluation::read_inactive`; none on one global step): a

@@ -54,6 +54,12 @@ macro_rules! effect_set {
                 })*
             }
 
+            fn shared_fields<'a>(&'a mut self, out: &mut Vec<&'a mut [u8]>) {
+                $(if let Some(effect) = &mut self.$name {
+                    effect.shared_fields(out);
+                })*
+            }
+
             fn before_forces<const D: usize>(
                 &mut self,
                 evaluation: &$crate::effects::Evaluation,

@@ -2,7 +2,7 @@
 //! evaluates the pair passes of its own segment, cut in the particles'
 //! order and balanced by the pairs each particle interacts with.
 
-use super::{Solver, StepMode};
+use super::{evaluation_of, Solver, StepMode};
 use crate::effects::Effect;
 use crate::ranks::{bytes_of, Reduce, Segments};
 use serde::{Deserialize, Serialize};
@@ -42,7 +42,8 @@ pub struct DecompositionReport {
     /// The passes' results this process received from the others.
     pub bytes_received: u64,
     /// The exchanges: one per density sweep and one per force pass (their
-    /// results), and one per neighbour-list build (its rows' lengths).
+    /// results), one per neighbour-list build (its rows' lengths), and one
+    /// per evaluation whose effects share the fields they advance.
     pub exchanges: u64,
     /// The seconds this process spent in them, waiting for the slowest
     /// segment included.
@@ -174,6 +175,37 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let report = &mut self.decomposition.report;
         report.halo = named.iter().filter(|&&named| named).count() as u64;
         report.largest_halo = report.largest_halo.max(report.halo);
+    }
+
+    /// The effects' pass before the density pass of the evaluation at `t`,
+    /// shared among processes where the evaluation's passes are: each
+    /// advances the particles it owns, then sends the fields the effects
+    /// name (`Effect::shared_fields`) to every other. Returns whether the
+    /// wall-clock limit passed in it, on this process.
+    pub(super) fn effects_before_density(&mut self, t: f64) -> bool {
+        let mut evaluation =
+            evaluation_of(self.bins.as_ref(), t, self.rates_time).with_deadline(self.deadline());
+        let n = self.particles.len();
+        let shared = self.shared() && self.decomposition.segments.len() == n;
+        if shared {
+            let own = self.decomposition.segments.of(self.config.ranks.rank());
+            evaluation = evaluation.shared_among(own, &*self.config.ranks);
+        }
+        self.effects.before_density(&evaluation, &self.particles);
+        let past_deadline = evaluation.past_deadline();
+        let mut fields = Vec::new();
+        if shared {
+            self.effects.shared_fields(&mut fields);
+        }
+        if !fields.is_empty() {
+            let started = Instant::now();
+            let received = self
+                .decomposition
+                .segments
+                .share(&*self.config.ranks, &mut fields);
+            self.decomposition.exchanged(received, started);
+        }
+        past_deadline
     }
 
     /// Whether the wall-clock limit is `past` on any process (each reads

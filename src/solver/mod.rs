@@ -610,12 +610,10 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// its outcome.
     fn compute_rates(&mut self, t: f64) -> Result<(), Breakdown> {
         let started = Instant::now();
-        let evaluation =
-            evaluation_of(self.bins.as_ref(), t, self.rates_time).with_deadline(self.deadline());
-        self.effects.before_density(&evaluation, &self.particles);
+        let past_deadline = self.effects_before_density(t);
         self.timings.effects += started.elapsed().as_secs_f64();
         // a long pass (the kinetics' substeps) is not left to run on
-        if self.agreed(evaluation.past_deadline()) {
+        if self.agreed(past_deadline) {
             return self.wall_time_reached(
                 "time_step.max_wall_seconds reached inside a step, after the effects' pass",
             );

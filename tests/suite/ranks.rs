@@ -10,6 +10,7 @@ use blastsph::ranks::{Ranks, Reduce};
 use blastsph::scene::Scene;
 use blastsph::simulation;
 use blastsph::solver::DecompositionReport;
+use std::collections::BTreeMap;
 use std::sync::{Arc, Barrier, Mutex};
 
 /// What the threads of one run exchange through.
@@ -74,9 +75,18 @@ impl Ranks for ThreadRank {
     }
 }
 
-/// The final snapshot (CSV), energy error and cut of `scene` shared among
-/// `size` threads, one each, as every thread computed it.
-fn shared_run(scene: &Scene, size: usize) -> Vec<(Vec<u8>, f64, DecompositionReport)> {
+/// What one process of a shared run ends with.
+struct SharedRun {
+    /// The final snapshot, as CSV.
+    csv: Vec<u8>,
+    energy_error: f64,
+    /// How often each effect's code ran (summed over the processes).
+    counters: BTreeMap<String, u64>,
+    cut: DecompositionReport,
+}
+
+/// `scene` shared among `size` threads, one each, as every thread ended it.
+fn shared_run(scene: &Scene, size: usize) -> Vec<SharedRun> {
     let exchange = Arc::new(Exchange {
         size,
         barrier: Barrier::new(size),
@@ -102,7 +112,12 @@ fn shared_run(scene: &Scene, size: usize) -> Vec<(Vec<u8>, f64, DecompositionRep
                     assert!(decomposition.imbalance <= 1.05, "{decomposition:?}");
                     let last = outcome.snapshots.last().expect("the end time");
                     let csv = output::snapshot_csv(last).expect("a snapshot writes");
-                    (csv, outcome.summary.energy_error, decomposition)
+                    SharedRun {
+                        csv,
+                        energy_error: outcome.summary.energy_error,
+                        counters: outcome.summary.effects,
+                        cut: decomposition,
+                    }
                 })
             })
             .collect();
@@ -118,13 +133,14 @@ fn same_bits_on_any_count(scene: &Scene) {
         .expect("the scene runs");
     let expected = output::snapshot_csv(alone.snapshots.last().unwrap()).unwrap();
     for size in 2..=4 {
-        for (rank, (csv, energy_error, _)) in shared_run(scene, size).into_iter().enumerate() {
+        for (rank, run) in shared_run(scene, size).into_iter().enumerate() {
             assert!(
-                csv == expected,
+                run.csv == expected,
                 "{}: rank {rank} of {size} ends with other numbers than one process",
                 scene.name
             );
-            assert_eq!(energy_error, alone.summary.energy_error);
+            assert_eq!(run.energy_error, alone.summary.energy_error);
+            assert_eq!(run.counters, alone.summary.effects, "rank {rank} of {size}");
         }
     }
 }
@@ -158,7 +174,7 @@ fn a_segments_halo_is_the_layers_its_rows_reach_across_the_cut() {
     // of its two faces (a support of 2.4 spacings and its skin)
     let mut box3d = scene("bench_box3d.toml", 4096);
     box3d.end_time = 1e-3;
-    for (rank, (_, _, cut)) in shared_run(&box3d, 2).into_iter().enumerate() {
+    for (rank, SharedRun { cut, .. }) in shared_run(&box3d, 2).into_iter().enumerate() {
         let layer = 16 * 16;
         assert!(
             (4 * layer..=6 * layer).contains(&(cut.halo as usize)),

@@ -27,6 +27,7 @@ use super::{
 };
 use crate::materials::{Explosive, MaterialState, Materials, MixtureProperties, REACTED_FRACTION};
 use crate::particles::Particles;
+use crate::ranks::bytes_of;
 use crate::table::bounded;
 use integrator::{integrate, Substeps};
 use mass_action::{MassAction, MassActionReactor};
@@ -366,7 +367,10 @@ impl Effect for Kinetics {
                 // past the wall-time limit the run stops after this pass (the
                 // clock is read only where an integration would follow)
                 Some(duration)
-                    if id == this.material && duration > 0.0 && !evaluation.past_deadline() =>
+                    if id == this.material
+                        && duration > 0.0
+                        && evaluation.owns(i)
+                        && !evaluation.past_deadline() =>
                 {
                     this.react_at(y, duration, rho, e, this.tolerance)
                 }
@@ -374,7 +378,15 @@ impl Effect for Kinetics {
             })
             .reduce(Substeps::default, |a, b| a + b);
         self.composition = composition;
-        self.substeps = self.substeps + counts;
+        let mut counts = [counts.taken, counts.rejected];
+        evaluation.sum_over_processes(&mut counts);
+        let [taken, rejected] = counts;
+        self.substeps = self.substeps + Substeps { taken, rejected };
+    }
+
+    fn shared_fields<'a>(&'a mut self, out: &mut Vec<&'a mut [u8]>) {
+        let len = self.composition.len();
+        out.push(bytes_of(&mut self.composition, len));
     }
 
     #[inline]
