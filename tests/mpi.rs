@@ -320,3 +320,45 @@ fn a_sweeps_case_shared_among_processes_is_the_case_run_on_one() {
         "{said}"
     );
 }
+
+#[test]
+fn the_bench_over_process_counts_measures_each() {
+    let output = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args([
+            "bench",
+            studies().join("bench_box3d.toml").to_str().unwrap(),
+        ])
+        .args(["--particles", "4096", "--steps", "2", "--ranks", "1,2"])
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .output()
+        .expect("the study binary starts");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let rows: Vec<Vec<&str>> = stdout
+        .lines()
+        .filter(|line| line.starts_with("| 1 ") || line.starts_with("| 2 "))
+        .map(|line| line.split('|').map(str::trim).collect())
+        .collect();
+    assert_eq!(rows.len(), 2, "a row per count:\n{stdout}");
+    // | processes | s per step | speed-up | exchanges | received | halo | imbalance |
+    assert_eq!(rows[0][3], "1.00", "the first count is the speed-ups' base");
+    let halo: u64 = rows[1][6].parse().expect("a halo count");
+    // two half-boxes of 16³: two or three layers beyond each face
+    assert!((4 * 256..=6 * 256).contains(&halo), "halo {halo}");
+    assert!(rows[1][5].ends_with("MB") && rows[1][5] != "0.0 MB");
+
+    let bad = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args(["bench", "--ranks", "2,0"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        !bad.status.success() && stderr.contains("--ranks: `0` processes"),
+        "{stderr}"
+    );
+}

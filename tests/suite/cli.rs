@@ -95,3 +95,14 @@ fn a_same_model_run_refuses_a_bad_zoning_or_scene_by_name() {
         assert!(stderr.contains(named), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+#[cfg(not(feature = "mpi"))]
+fn a_bench_over_process_counts_names_the_build_it_needs() {
+    let (success, stderr) = study(&["bench", "studies/sod.toml", "--ranks", "1,2"]);
+    assert!(!success);
+    assert!(
+        stderr.contains("--ranks") && stderr.contains("--features mpi"),
+        "{stderr}"
+    );
+}

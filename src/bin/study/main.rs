@@ -8,6 +8,7 @@
 
 mod processes;
 mod progress;
+mod scaling;
 
 use anyhow::{bail, Context, Result};
 use blastsph::exact::cj::TaylorWave;
@@ -147,6 +148,11 @@ enum Command {
         step_mode: Option<StepMode>,
         #[command(flatten)]
         threads: Threads,
+        /// Process counts, e.g. 1,2,4: the bench run under `mpirun -np P`
+        /// for each (one thread each; a build with `--features mpi`), and
+        /// what each measured printed side by side.
+        #[arg(long, value_delimiter = ',')]
+        ranks: Vec<usize>,
     },
 }
 
@@ -165,6 +171,14 @@ fn parse_shard(text: &str) -> Result<Selection> {
         bail!("`{text}`: the shard I/N needs N ≥ 1 and 0 ≤ I < N");
     }
     Ok(Selection::Shard { index, count })
+}
+
+/// What `parse_step_mode` reads as `mode`.
+fn step_mode_name(mode: StepMode) -> &'static str {
+    match mode {
+        StepMode::Global => "global",
+        StepMode::Individual => "individual",
+    }
 }
 
 fn parse_step_mode(text: &str) -> Result<StepMode> {
@@ -487,7 +501,31 @@ fn run(cli: Cli) -> Result<()> {
             particles,
             steps,
             step_mode,
+            ranks: counts,
+            ..
+        }) if !counts.is_empty() => {
+            processes::refuse_many()?;
+            let mut args = vec![path.display().to_string()];
+            let mut option = |name: &str, value: Option<String>| {
+                if let Some(value) = value {
+                    args.extend([format!("--{name}"), value]);
+                }
+            };
+            option("particles", particles.map(|n| n.to_string()));
+            option("steps", steps.map(|n| n.to_string()));
+            option(
+                "step-mode",
+                step_mode.map(|mode| step_mode_name(mode).to_string()),
+            );
+            scaling::bench_over(&counts, &args)
+        }
+        Some(Command::Bench {
+            scene: path,
+            particles,
+            steps,
+            step_mode,
             threads,
+            ..
         }) => {
             let ranks = processes::start()?;
             let result = bench_scene(
