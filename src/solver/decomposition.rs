@@ -138,7 +138,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let list = self.neighbors.as_ref().expect("just built");
         let (ranks, decomposition) = (&*self.config.ranks, &mut self.decomposition);
         let mut lengths = vec![0u32; n];
-        for i in list.rows() {
+        // the real particles' rows (a whole list has the mirrors' too)
+        for i in list.rows().start..list.rows().end.min(n) {
             lengths[i] = list.candidates(i).len() as u32;
         }
         let received = decomposition

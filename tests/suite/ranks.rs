@@ -9,7 +9,7 @@ use blastsph::output;
 use blastsph::ranks::{Ranks, Reduce};
 use blastsph::scene::Scene;
 use blastsph::simulation;
-use blastsph::solver::DecompositionReport;
+use blastsph::solver::{DecompositionReport, StepMode};
 use std::collections::BTreeMap;
 use std::sync::{Arc, Barrier, Mutex};
 
@@ -197,4 +197,8 @@ fn a_spherical_blast_gives_the_same_bits_on_any_number_of_processes() {
 fn individual_steps_give_the_same_bits_on_any_number_of_processes() {
     // evaluated on every process alike (only a global step's passes are cut)
     same_bits_on_any_count(&scene("sedov_individual.toml", 2000));
+    // with walls: the whole list, the mirrors' rows in it, cut at the set-up
+    let mut tube = scene("sod.toml", 400);
+    tube.time_step.mode = StepMode::Individual;
+    same_bits_on_any_count(&tube);
 }
