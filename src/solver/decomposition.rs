@@ -139,8 +139,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let (ranks, decomposition) = (&*self.config.ranks, &mut self.decomposition);
         let mut lengths = vec![0u32; n];
         // the real particles' rows (a whole list has the mirrors' too)
-        for i in list.rows().start..list.rows().end.min(n) {
-            lengths[i] = list.candidates(i).len() as u32;
+        let real = list.rows().start..list.rows().end.min(n);
+        for (i, length) in real.clone().zip(&mut lengths[real]) {
+            *length = list.candidates(i).len() as u32;
         }
         let received = decomposition
             .segments
