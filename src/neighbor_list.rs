@@ -66,16 +66,16 @@ impl<const D: usize> NeighborList<D> {
         let gathered: Vec<Rows<u32>> = (0..blocks)
             .into_par_iter()
             .map(|b| {
-                let mut rows = Rows::new();
+                let mut filled = Rows::new();
                 for i in block(b) {
                     grid.for_each_within(positions, domain, &positions[i], reach[i], |j, _, _| {
                         if j != i {
-                            rows.entries.push(j as u32);
+                            filled.entries.push(j as u32);
                         }
                     });
-                    rows.end_row();
+                    filled.end_row();
                 }
-                rows.finished()
+                filled.finished()
             })
             .collect();
         let gathered_row = |i: usize| gathered[(i - first) / BLOCK].row((i - first) % BLOCK);
@@ -117,27 +117,27 @@ impl<const D: usize> NeighborList<D> {
             .flatten_iter()
             .collect();
         handed_over.par_sort_unstable();
-        let rows: Vec<Rows<u32>> = (0..blocks)
+        let completed: Vec<Rows<u32>> = (0..blocks)
             .into_par_iter()
             .map(|b| {
-                let mut rows = Rows::new();
+                let mut filled = Rows::new();
                 let mut next = handed_over.partition_point(|&(i, _)| (i as usize) < block(b).start);
                 for i in block(b) {
-                    rows.entries.extend_from_slice(gathered_row(i));
+                    filled.entries.extend_from_slice(gathered_row(i));
                     while next < handed_over.len() && handed_over[next].0 as usize == i {
-                        rows.entries.push(handed_over[next].1);
+                        filled.entries.push(handed_over[next].1);
                         next += 1;
                     }
-                    rows.end_row();
+                    filled.end_row();
                 }
-                rows.finished()
+                filled.finished()
             })
             .collect();
         drop(gathered); // before the rows are joined: the list's peak memory
-        let mut start = Vec::with_capacity(blocks * BLOCK + 1);
+        let mut start = Vec::with_capacity(rows.len() + 1);
         start.push(0);
-        let mut index = Vec::with_capacity(rows.iter().map(|r| r.entries.len()).sum());
-        for block in rows {
+        let mut index = Vec::with_capacity(completed.iter().map(|r| r.entries.len()).sum());
+        for block in completed {
             let base = index.len();
             start.extend(block.ends[1..].iter().map(|&end| base + end as usize));
             index.extend(block.entries);

@@ -4,7 +4,7 @@
 
 use super::{evaluation_of, Solver, StepMode};
 use crate::effects::Effect;
-use crate::ranks::{bytes_of, Reduce, Segments};
+use crate::ranks::{bytes_of, Ranks, Reduce, Segments};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::time::Instant;
@@ -78,10 +78,14 @@ impl Decomposition {
         }
     }
 
-    /// Books one exchange: the bytes received, and when it started.
-    pub(super) fn exchanged(&mut self, bytes: usize, started: Instant) {
+    /// Sends each process's segment of every field of `fields` to every
+    /// other (`Segments::share`), and books the exchange: the bytes
+    /// received, and how long it took.
+    pub(super) fn share(&mut self, ranks: &dyn Ranks, fields: &mut [&mut [u8]]) {
+        let started = Instant::now();
+        let received = self.segments.share(ranks, fields);
         let report = &mut self.report;
-        report.bytes_received += bytes as u64;
+        report.bytes_received += received as u64;
         report.exchanges += 1;
         report.exchange_seconds += started.elapsed().as_secs_f64();
     }
@@ -134,7 +138,6 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         if !self.shared() {
             return false;
         }
-        let started = Instant::now();
         let list = self.neighbors.as_ref().expect("just built");
         let (ranks, decomposition) = (&*self.config.ranks, &mut self.decomposition);
         let mut lengths = vec![0u32; n];
@@ -143,10 +146,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         for (i, length) in real.clone().zip(&mut lengths[real]) {
             *length = list.candidates(i).len() as u32;
         }
-        let received = decomposition
-            .segments
-            .share(ranks, &mut [bytes_of(&mut lengths, n)]);
-        decomposition.exchanged(received, started);
+        decomposition.share(ranks, &mut [bytes_of(&mut lengths, n)]);
         let work: Vec<u64> = lengths.into_iter().map(u64::from).collect();
         let mut imbalance = decomposition.segments.imbalance(&work);
         let cut = imbalance > REBALANCE;
@@ -200,12 +200,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             self.effects.shared_fields(&mut fields);
         }
         if !fields.is_empty() {
-            let started = Instant::now();
-            let received = self
-                .decomposition
-                .segments
-                .share(&*self.config.ranks, &mut fields);
-            self.decomposition.exchanged(received, started);
+            self.decomposition.share(&*self.config.ranks, &mut fields);
         }
         past_deadline
     }

@@ -198,14 +198,13 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         if !self.shared() {
             return status;
         }
-        let started = Instant::now();
-        let (ranks, segments) = (&*self.config.ranks, &self.decomposition.segments);
+        let ranks = &*self.config.ranks;
         let p = &mut self.particles;
         let mut terms: Vec<[f64; 2]> = self.force_terms[..n]
             .iter()
             .map(|terms| [terms.pressure, terms.volume])
             .collect();
-        let received = segments.share(
+        self.decomposition.share(
             ranks,
             &mut [
                 bytes_of(&mut p.h, n),
@@ -218,7 +217,8 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 bytes_of(&mut terms, n),
             ],
         );
-        let (kernel, own) = (self.config.kernel, segments.of(ranks.rank()));
+        let kernel = self.config.kernel;
+        let own = self.decomposition.segments.of(ranks.rank());
         for i in (0..n).filter(|i| !own.contains(i)) {
             let [pressure, volume] = terms[i];
             self.force_terms[i] = ForceTerms {
@@ -227,9 +227,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 volume,
             };
         }
-        let status = status.combined(ranks);
-        self.decomposition.exchanged(received, started);
-        status
+        status.combined(ranks)
     }
 
     /// Rebuilds the list wide enough for the h each outgrown particle tried

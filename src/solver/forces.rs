@@ -8,7 +8,6 @@ use crate::neighbor_list::Neighbour;
 use crate::ranks::bytes_of;
 use crate::space::Vector;
 use rayon::prelude::*;
-use std::time::Instant;
 
 impl<const D: usize, E: Effect> Solver<D, E> {
     /// Rates of the first `n` particles; the rest are mirrors (of `mirror_sources`).
@@ -136,11 +135,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         if !self.shared() {
             return;
         }
-        let started = Instant::now();
-        let (ranks, segments) = (&*self.config.ranks, &self.decomposition.segments);
         let p = &mut self.particles;
-        let received = segments.share(
-            ranks,
+        self.decomposition.share(
+            &*self.config.ranks,
             &mut [
                 bytes_of(&mut p.a, n),
                 bytes_of(&mut p.dedt, n),
@@ -150,7 +147,6 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 bytes_of(&mut self.pair_sums, n),
             ],
         );
-        self.decomposition.exchanged(received, started);
     }
 
     /// Hands the effects the pair sums of the particles just evaluated.
