@@ -58,10 +58,26 @@ pub enum JobError {
     /// Some studies' cases are not finished (`report` runs no case).
     #[error("{}", .0.join("\n"))]
     Unfinished(Vec<String>),
+    /// A case the study shares among processes (`[processes]`) failed as
+    /// an MPI job.
+    #[error("{}: key `processes`: case `{case}` as an MPI job (`{command}`): {reason}", .file.display())]
+    SharedCase {
+        /// The study file.
+        file: PathBuf,
+        /// The case's id.
+        case: String,
+        /// The command that ran it.
+        command: String,
+        /// Why it failed.
+        reason: String,
+    },
 }
 
 /// How a job runs its studies.
 pub struct JobOptions<'a> {
+    /// This binary, which runs the benchmarks and the cases shared among
+    /// processes.
+    pub exe: &'a Path,
     /// How far each sweep goes.
     pub tier: Tier,
     /// Worker threads (`None`: one per core).
@@ -113,10 +129,52 @@ pub fn sweep(study: &Study, options: &JobOptions) -> Result<(StudyOutcome, Publi
     };
     // the same model first: a run that fails stops before the sweep's cases
     let same_model = same_model(study, options.tier)?;
+    run_shared_cases(study, options)?;
     let mut outcome = study::sweep(study, &sweep)?;
     outcome.same_model = same_model;
     let published = page::publish(&sweep.out, study, &outcome, options.revision)?;
     Ok((outcome, published))
+}
+
+/// Runs the cases the study shares among processes (`[processes]`) as MPI
+/// jobs of this binary, `mpirun -np P study sweep STUDY --case ID`, one
+/// thread per process; each keeps its case in the study's folder, where
+/// the sweep then finds it (or finds it there already, and runs nothing).
+/// A build without MPI leaves them to the sweep, on one process.
+fn run_shared_cases(study: &Study, options: &JobOptions) -> Result<(), JobError> {
+    if !cfg!(feature = "mpi") {
+        return Ok(());
+    }
+    for case in study.cases(options.tier) {
+        if case.processes < 2 {
+            continue;
+        }
+        let mut command = std::process::Command::new("mpirun");
+        command
+            .args(["-np", &case.processes.to_string()])
+            .arg(options.exe)
+            .arg("sweep")
+            .arg(&study.file)
+            .args(["--case", &case.id, &format!("--{}", options.tier.name())])
+            .args(["--threads", "1"]);
+        if !options.vtk {
+            command.arg("--no-vtk");
+        }
+        let shown = format!("{command:?}").replace('"', "");
+        let fail = |reason: String| JobError::SharedCase {
+            file: study.file.clone(),
+            case: case.id.clone(),
+            command: shown.clone(),
+            reason,
+        };
+        let status = command
+            .status()
+            .map_err(|e| fail(format!("mpirun could not be started: {e}")))?;
+        if !status.success() {
+            return Err(fail(format!("it ended with {status}")));
+        }
+    }
+    Ok(())
 }
 
 /// The same model's figures on a Lagrangian line, where the study asks for
@@ -158,9 +216,9 @@ impl MainJob {
 }
 
 /// The main job: every study's sweep at the tier, the performance section
-/// (measured by `study bench` runs of `exe` at the quick and full tiers,
+/// (measured by `study bench` runs of `options.exe` at the quick and full tiers,
 /// else the one measured last), then REPORT.md from every study's section.
-pub fn main_job(exe: &Path, options: &JobOptions) -> Result<MainJob, JobError> {
+pub fn main_job(options: &JobOptions) -> Result<MainJob, JobError> {
     let studies = main_job_studies()?;
     let (mut outcomes, mut published) = (Vec::new(), Vec::new());
     for study in &studies {
@@ -173,7 +231,7 @@ pub fn main_job(exe: &Path, options: &JobOptions) -> Result<MainJob, JobError> {
         (Some(kept), _) => Some(kept),
         (None, Tier::Smoke) => read_performance(),
         (None, tier) => {
-            let measured = bench::measure(exe, &outcomes, tier, options.revision)?;
+            let measured = bench::measure(options.exe, &outcomes, tier, options.revision)?;
             io::write_json(Path::new(PERFORMANCE_FILE), &measured)?;
             Some(measured)
         }

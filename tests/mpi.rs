@@ -230,14 +230,14 @@ fn a_wall_clock_limit_stops_every_process_together() {
     );
 }
 
-/// A one-variant study of the walled tube in `dir`.
-fn write_study(dir: &Path) -> PathBuf {
+/// A one-variant study of the walled tube in `dir`, with `extra` appended.
+fn write_study(dir: &Path, extra: &str) -> PathBuf {
     let scene = studies().join("sod.toml");
     let text = format!(
         "name = \"shared\"\ntitle = \"shared Sod\"\nscene = {:?}\n\
          counts = [400, 800]\nquick_counts = [400, 800]\nquantities = [\"rho\"]\n\
          [[variants]]\nname = \"cubic\"\nset = {{ \"kernel.kind\" = \"cubic\" }}\n\
-         [gate]\nmin_order = {{ rho = 0.5 }}\nmax_energy_error = 1e-3\n",
+         [gate]\nmin_order = {{ rho = 0.5 }}\nmax_energy_error = 1e-3\n{extra}",
         scene.to_string_lossy()
     );
     let path = dir.join("shared.study.toml");
@@ -248,7 +248,7 @@ fn write_study(dir: &Path) -> PathBuf {
 #[test]
 fn a_sweeps_case_shared_among_processes_is_the_case_run_on_one() {
     let (one, many) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    let (alone, shared) = (write_study(one.path()), write_study(many.path()));
+    let (alone, shared) = (write_study(one.path(), ""), write_study(many.path(), ""));
     let study = |dir: &Path| {
         let mut command = Command::new(env!("CARGO_BIN_EXE_study"));
         command.current_dir(dir);
@@ -319,6 +319,69 @@ fn a_sweeps_case_shared_among_processes_is_the_case_run_on_one() {
         1,
         "{said}"
     );
+}
+
+#[test]
+fn a_sweep_runs_the_cases_its_study_shares_as_mpi_jobs() {
+    let (one, many) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let alone = write_study(one.path(), "");
+    let shared = write_study(
+        many.path(),
+        "[processes]\nfrom_particles = 800\ncount = 2\n",
+    );
+    let sweep = |dir: &Path, study: &Path| {
+        let output = Command::new(env!("CARGO_BIN_EXE_study"))
+            .args(["sweep", study.to_str().unwrap(), "--quick", "--no-vtk"])
+            .current_dir(dir)
+            .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+            .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let printed = String::from_utf8(output.stdout).unwrap();
+        // the golden table, after the cases' progress lines
+        let table = printed
+            .find("variant,")
+            .expect("the sweep prints its golden table");
+        printed[table..].to_string()
+    };
+    // the same golden table: the shared case gave the bits of the one run alone
+    assert_eq!(sweep(one.path(), &alone), sweep(many.path(), &shared));
+    let processes = |id: &str| {
+        let summary = many
+            .path()
+            .join("reports/shared/cases")
+            .join(id)
+            .join("summary.json");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(summary).unwrap()).unwrap();
+        summary["decomposition"]["ranks"].as_u64()
+    };
+    assert_eq!(processes("cubic-400"), None);
+    assert_eq!(processes("cubic-800"), Some(2));
+    // without mpirun, the sweep names the study, the key and the case
+    let elsewhere = tempfile::tempdir().unwrap();
+    let shared = write_study(
+        elsewhere.path(),
+        "[processes]\nfrom_particles = 800\ncount = 2\n",
+    );
+    let output = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args(["sweep", shared.to_str().unwrap(), "--quick", "--no-vtk"])
+        .current_dir(elsewhere.path())
+        .env("PATH", elsewhere.path())
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("shared.study.toml: key `processes`: case `cubic-800` as an MPI job"),
+        "{message}"
+    );
+    assert!(message.contains("mpirun could not be started"), "{message}");
 }
 
 #[test]

@@ -75,6 +75,9 @@ pub struct Case<'a> {
     pub point: Point,
     /// The variant's scene at the point.
     pub scene: Scene,
+    /// The processes it runs on, as an MPI job where more than one
+    /// (`[processes]`).
+    pub processes: usize,
 }
 
 impl Study {
@@ -95,11 +98,16 @@ impl Study {
                         format!("{}-tol{tolerance:e}", variant.name)
                     }
                 };
+                let processes = match (point, self.spec.processes) {
+                    (Point::Particles(count), Some(shared)) => shared.for_particles(count),
+                    _ => 1,
+                };
                 cases.push(Case {
                     id,
                     variant,
                     point,
                     scene,
+                    processes,
                 });
             }
         }

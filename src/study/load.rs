@@ -203,8 +203,31 @@ fn validate_points(spec: &StudySpec) -> Result<(), (String, String)> {
                 check_counts(&spec.smoke_counts)
                     .map_err(|reason| ("smoke_counts".to_string(), reason))?;
             }
+            if let Some(shared) = spec.processes {
+                if shared.count < 2 {
+                    return fail(
+                        "processes.count",
+                        format!(
+                            "{}: give at least 2 processes (every other case runs on one)",
+                            shared.count
+                        ),
+                    );
+                }
+                if shared.from_particles == 0 {
+                    return fail(
+                        "processes.from_particles",
+                        "give a count of at least 1".into(),
+                    );
+                }
+            }
         }
         Axis::Tolerance => {
+            if spec.processes.is_some() {
+                return fail(
+                    "processes",
+                    "shares the large cases of a sweep of the particle count (counts), not of the tolerance".into(),
+                );
+            }
             if !(spec.counts.is_empty()
                 && spec.quick_counts.is_empty()
                 && spec.smoke_counts.is_empty())

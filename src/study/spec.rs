@@ -74,6 +74,31 @@ pub struct StudySpec {
     /// of gauges: its figures and their errors in the report's section.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub same_model: Option<Zoning>,
+    /// The large cases run as MPI jobs, where the build has MPI.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub processes: Option<SharedCases>,
+}
+
+/// `[processes]`: the cases of at least `from_particles` particles run as
+/// MPI jobs of `count` processes (`mpirun -np count study sweep STUDY
+/// --case ID`) where the build has MPI, else on one process: a run shared
+/// among processes gives the bits of the run on one, sooner.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SharedCases {
+    pub from_particles: usize,
+    pub count: usize,
+}
+
+impl SharedCases {
+    /// The processes a case of `particles` particles runs on.
+    pub fn for_particles(&self, particles: usize) -> usize {
+        if particles >= self.from_particles {
+            self.count
+        } else {
+            1
+        }
+    }
 }
 
 /// `[scan]`: a dotted scene key and the values each variant runs it at.

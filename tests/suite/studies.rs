@@ -114,6 +114,44 @@ fn threshold_that_is_not_a_number_is_refused() {
 }
 
 #[test]
+fn the_cases_a_study_shares_among_processes_are_its_large_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let shared = format!("{GOOD}[processes]\nfrom_particles = 200\ncount = 2\n");
+    let study = Study::load(&write_study(dir.path(), &shared)).unwrap();
+    let processes: Vec<(String, usize)> = study
+        .cases(Tier::Quick)
+        .into_iter()
+        .map(|case| (case.id, case.processes))
+        .collect();
+    assert_eq!(
+        processes,
+        [("cubic-100".into(), 1), ("cubic-200".into(), 2)]
+    );
+    let message = load_error(&shared.replace("count = 2", "count = 1"));
+    assert!(
+        message.contains("tiny.study.toml: key `processes.count`: 1: give at least 2 processes"),
+        "{message}"
+    );
+    let message = load_error(&shared.replace("from_particles = 200", "from_particles = 0"));
+    assert!(
+        message.contains("key `processes.from_particles`: give a count of at least 1"),
+        "{message}"
+    );
+    let message = load_error(&shared.replace("count = 2", "count = 2\nranks = 4"));
+    assert!(message.contains("unknown field `ranks`"), "{message}");
+    let path = write_reactor_study(
+        dir.path(),
+        "[gate]\nmax_energy_error = 1e-12\n[processes]\nfrom_particles = 1\ncount = 2\n",
+    );
+    let message = format!("{:#}", Study::load(&path).unwrap_err());
+    assert!(
+        message
+            .contains("key `processes`: shares the large cases of a sweep of the particle count"),
+        "{message}"
+    );
+}
+
+#[test]
 fn sweep_writes_results_and_resumes() {
     let dir = tempfile::tempdir().unwrap();
     let study = Study::load(&write_study(dir.path(), GOOD)).unwrap();

@@ -454,7 +454,9 @@ fn run(cli: Cli) -> Result<()> {
                 return Ok(());
             }
             let progress = CaseProgress::new();
+            let exe = std::env::current_exe()?;
             let options = JobOptions {
+                exe: &exe,
                 tier,
                 threads: threads.threads,
                 vtk,
@@ -542,15 +544,17 @@ fn run(cli: Cli) -> Result<()> {
 /// then the summary table and every study's gate.
 fn main_job(tier: Tier, vtk: bool) -> Result<()> {
     let revision = git_revision();
+    let exe = std::env::current_exe()?;
     let progress = CaseProgress::new();
     let options = JobOptions {
+        exe: &exe,
         tier,
         threads: None,
         vtk,
         revision: &revision,
         progress: &|event| progress.show(event),
     };
-    let job = jobs::main_job(&std::env::current_exe()?, &options)?;
+    let job = jobs::main_job(&options)?;
     progress.finish();
     let kept: Vec<String> = job
         .published
