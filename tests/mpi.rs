@@ -404,16 +404,21 @@ fn the_bench_over_process_counts_measures_each() {
     );
     let rows: Vec<Vec<&str>> = stdout
         .lines()
-        .filter(|line| line.starts_with("| 1 ") || line.starts_with("| 2 "))
+        .filter(|line| line.starts_with("| 1 | 4096 |") || line.starts_with("| 2 | 4096 |"))
         .map(|line| line.split('|').map(str::trim).collect())
         .collect();
     assert_eq!(rows.len(), 2, "a row per count:\n{stdout}");
-    // | processes | s per step | speed-up | exchanges | received | halo | imbalance |
-    assert_eq!(rows[0][3], "1.00", "the first count is the speed-ups' base");
-    let halo: u64 = rows[1][6].parse().expect("a halo count");
+    // | processes | N | s per step | speed-up | exchanges | received | halo | imbalance |
+    assert_eq!(rows[0][4], "1.00", "the first count is the speed-ups' base");
+    let halo: u64 = rows[1][7].parse().expect("a halo count");
     // two half-boxes of 16³: two or three layers beyond each face
     assert!((4 * 256..=6 * 256).contains(&halo), "halo {halo}");
-    assert!(rows[1][5].ends_with("MB") && rows[1][5] != "0.0 MB");
+    assert!(rows[1][6].ends_with("MB") && rows[1][6] != "0.0 MB");
+    // and the model of many processes those two give
+    assert!(
+        stdout.contains("By the model, the replicated form's efficiency"),
+        "{stdout}"
+    );
 
     let bad = Command::new(env!("CARGO_BIN_EXE_study"))
         .args(["bench", "--ranks", "2,0"])

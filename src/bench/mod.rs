@@ -5,12 +5,14 @@
 //! throughput.
 
 pub mod pair_ceiling;
+pub mod processes;
 
 use crate::scene::Scene;
 use crate::simulation::{self, RunError, CODE_HASH};
 use crate::solver::Pass;
 use crate::study::{StudyOutcome, Tier};
 use pair_ceiling::{interacting_pairs, PairProblem, Rates};
+use processes::ProcessesRun;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
@@ -81,6 +83,10 @@ pub struct Performance {
     pub step_modes: Vec<(BenchRun, BenchRun)>,
     /// The studies' own runs (the first variant of each listed study).
     pub throughput: Vec<ThroughputRow>,
+    /// The 3D box's bench on 1, 2 and 4 processes (a build with MPI; none
+    /// without).
+    #[serde(default)]
+    pub processes: Vec<ProcessesRun>,
 }
 
 /// The loops' costs on `scene` (2D, a unit square) halfway to its end time,
@@ -181,9 +187,9 @@ pub fn throughput(outcomes: &[StudyOutcome]) -> Vec<ThroughputRow> {
 
 /// The performance section's measurements: the pair loops in this process,
 /// memory and thread scaling from `study bench` runs of `exe` (each in a
-/// fresh process, so that its peak memory is its own), and the throughput
-/// of the studies' `outcomes`; labelled with the main job's `tier` and
-/// `revision`.
+/// fresh process, so that its peak memory is its own), in a build with MPI
+/// the 3D box on 1, 2 and 4 processes, and the throughput of the studies'
+/// `outcomes`; labelled with the main job's `tier` and `revision`.
 pub fn measure(
     exe: &Path,
     outcomes: &[StudyOutcome],
@@ -225,6 +231,17 @@ pub fn measure(
         };
         step_modes.push((run("global")?, run("individual")?));
     }
+    let processes = if cfg!(feature = "mpi") {
+        let particles = if tier == Tier::Full {
+            1_000_000
+        } else {
+            262_144
+        };
+        let args = ["--particles", &particles.to_string(), "--steps", "3"].map(String::from);
+        processes::over_processes(exe, box3d, &args, &[1, 2, 4])?
+    } else {
+        Vec::new()
+    };
     Ok(Performance {
         tier,
         revision: revision.to_string(),
@@ -234,6 +251,7 @@ pub fn measure(
         threads,
         step_modes,
         throughput: throughput(outcomes),
+        processes,
     })
 }
 

@@ -2,8 +2,12 @@
 //! particle-steps per second of the studies' own runs against N with the
 //! phases' shares, the memory per particle and the thread scaling of
 //! `study bench` runs, the force pass's cost per pair against the bare pair
-//! loop, and individual against global time steps.
+//! loop, individual against global time steps, and the runs on several
+//! processes with the model of many that they give.
 
+use crate::bench::processes::{
+    Form, ProcessesRun, ScalingModel, MODEL_PROCESSES, NETWORK_BYTES_PER_SECOND, NETWORK_LATENCY,
+};
 use crate::bench::{BenchRun, PairTimings, Performance, ThroughputRow, REPEATS};
 use crate::study::significant;
 use std::fmt::Write;
@@ -67,6 +71,102 @@ pub fn section(page: &mut String, performance: &Performance) {
         &performance.threads,
     );
     step_mode_table(page, &performance.step_modes);
+    let _ = writeln!(
+        page,
+        "Processes: `study bench studies/bench_box3d.toml --particles N --steps 3 --ranks 1,2,4` \
+         (one thread each, under `mpirun --oversubscribe` on this machine).\n"
+    );
+    if performance.processes.is_empty() {
+        page.push_str(
+            "Not measured: this build has no MPI (`cargo run --release --features mpi --bin \
+             study -- --quick` measures it).\n\n",
+        );
+    } else {
+        processes_section(page, &performance.processes);
+    }
+}
+
+/// The runs on several processes, then the model of a step on up to 1024
+/// that they give (`ScalingModel`), where the runs include one and two.
+pub fn processes_section(page: &mut String, runs: &[ProcessesRun]) {
+    let base = runs.first().map_or(f64::NAN, |run| run.seconds_per_step);
+    page.push_str(
+        "| processes | N | s per step | speed-up | exchanges | received per step | halo | imbalance |\n\
+         |---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for run in runs {
+        let _ = writeln!(
+            page,
+            "| {} | {} | {:.4} | {:.2} | {:.1} % | {:.1} MB | {} | {:.4} |",
+            run.processes,
+            run.particles,
+            run.seconds_per_step,
+            base / run.seconds_per_step,
+            100.0 * run.exchange_share,
+            run.received_per_step / 1e6,
+            run.halo,
+            run.imbalance,
+        );
+    }
+    page.push('\n');
+    let Some(model) = ScalingModel::of(runs) else {
+        return;
+    };
+    let _ = writeln!(
+        page,
+        "A model of a step on P processes fitted to the runs on one and two: T(P) = T_pairs / P \
+         + T_replicated + T_exchange, with T_pairs = {:.3} s and T_replicated = {:.3} s (every \
+         process's work on every particle) per step at {} particles, {:.0} B received per step \
+         per particle of the others' segments in {:.1} exchanges, over an interconnect of {} GB/s \
+         and {} µs a message (100 Gb/s InfiniBand EDR), a latency per level of the reductions' \
+         tree. The halo form (each process holding a cube of its own particles and the {:.1} \
+         layers beyond each face its rows name, 26 messages an exchange) is what the code does \
+         not do yet. Efficiency T(1) / (P T(P)) sharing N (strong), T(1) / T(P) at N per \
+         process (weak):\n",
+        model.pairs_seconds,
+        model.replicated_seconds,
+        model.particles,
+        model.bytes_per_particle,
+        model.exchanges_per_step,
+        NETWORK_BYTES_PER_SECOND / 1e9,
+        NETWORK_LATENCY * 1e6,
+        model.halo_layers,
+    );
+    page.push_str(
+        "| P | replicated, strong | replicated, weak | halo, strong | halo, weak |\n\
+         |---:|---:|---:|---:|---:|\n",
+    );
+    let forms = [Form::Replicated, Form::Halo];
+    for processes in MODEL_PROCESSES {
+        let _ = write!(page, "| {processes} |");
+        for form in forms {
+            let _ = write!(
+                page,
+                " {:.0} % | {:.0} % |",
+                100.0 * model.strong_efficiency(form, processes),
+                100.0 * model.weak_efficiency(form, processes)
+            );
+        }
+        page.push('\n');
+    }
+    let below_half = |form: Form, strong: bool| {
+        let at = model.half_efficiency_at(|p| match strong {
+            true => model.strong_efficiency(form, p),
+            false => model.weak_efficiency(form, p),
+        });
+        at.map_or("stays above 50 % to 1024 processes".to_string(), |p| {
+            format!("falls below 50 % at {p} processes")
+        })
+    };
+    let _ = writeln!(
+        page,
+        "\nBy the model, the replicated form's efficiency {} sharing the particles and {} at \
+         the same particles per process; the halo form's {} and {}.\n",
+        below_half(Form::Replicated, true),
+        below_half(Form::Replicated, false),
+        below_half(Form::Halo, true),
+        below_half(Form::Halo, false),
+    );
 }
 
 /// Individual time steps against the global step on the same scene: the

@@ -7,6 +7,7 @@ use crate::common;
 use std::process::Command;
 
 use blastsph::bench;
+use blastsph::bench::processes::ProcessesRun;
 use blastsph::ranks::Alone;
 use blastsph::report::performance;
 use blastsph::simulation;
@@ -138,7 +139,40 @@ fn the_report_section_gives_each_loop_against_the_ceiling_and_the_speed_up_of_th
                 ..run(2, 0.5e6)
             },
         )],
+        processes: Vec::new(),
     };
+    let mut page = String::new();
+    performance::section(&mut page, &measured);
+    assert!(
+        page.contains("Not measured: this build has no MPI"),
+        "{page}"
+    );
+    // 2 s a step on one process; 1.3 s on two, 0.2 s of it in the exchanges
+    let on = |processes, seconds_per_step, exchange_share| ProcessesRun {
+        processes,
+        particles: 1_000_000,
+        seconds_per_step,
+        exchange_share,
+        exchanges_per_step: 3.0,
+        received_per_step: 136e6,
+        halo: 40_000,
+        imbalance: 1.01,
+    };
+    let shared = bench::Performance {
+        processes: vec![on(1, 2.0, 0.0), on(2, 1.3, 0.2 / 1.3)],
+        ..measured.clone()
+    };
+    let mut page = String::new();
+    performance::section(&mut page, &shared);
+    for row in [
+        "| 2 | 1000000 | 1.3000 | 1.54 | 15.4 % | 136.0 MB | 40000 | 1.0100 |",
+        "T_pairs = 1.800 s and T_replicated = 0.200 s",
+        "272 B received per step",
+        "| 1 | 100 % | 100 % | 100 % | 100 % |",
+        "the replicated form's efficiency falls below 50 % at 16 processes sharing the particles",
+    ] {
+        assert!(page.contains(row), "no `{row}` in\n{page}");
+    }
     let mut page = String::new();
     performance::section(&mut page, &measured);
     for row in [

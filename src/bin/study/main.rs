@@ -507,7 +507,7 @@ fn run(cli: Cli) -> Result<()> {
             ..
         }) if !counts.is_empty() => {
             processes::refuse_many()?;
-            let mut args = vec![path.display().to_string()];
+            let mut args = Vec::new();
             let mut option = |name: &str, value: Option<String>| {
                 if let Some(value) = value {
                     args.extend([format!("--{name}"), value]);
@@ -519,7 +519,7 @@ fn run(cli: Cli) -> Result<()> {
                 "step-mode",
                 step_mode.map(|mode| step_mode_name(mode).to_string()),
             );
-            scaling::bench_over(&counts, &args)
+            scaling::bench_over(&counts, &path, &args)
         }
         Some(Command::Bench {
             scene: path,
