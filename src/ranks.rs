@@ -7,7 +7,9 @@
 //! particles leave as they move), into one contiguous segment per process,
 //! balanced by the pairs each particle interacts with. A process
 //! evaluates the density and force passes of its own segment only, then
-//! sends that segment's results to every other. Everything else of a step (the neighbour list, the
+//! sends that segment's results to every other; on individual time steps,
+//! each tick's active particles are cut so, by their rows' lengths.
+//! Everything else of a step (the neighbour list, the
 //! leapfrog, the EOS, the effects' own passes, the time step, the totals
 //! and the fault checks) is computed by every process from the same
 //! numbers, in the same order, so that it gives the same bits on each: the

@@ -84,6 +84,42 @@ impl Decomposition {
     pub(super) fn share(&mut self, ranks: &dyn Ranks, fields: &mut [&mut [u8]]) {
         let started = Instant::now();
         let received = self.segments.share(ranks, fields);
+        self.book(started, received);
+    }
+
+    /// Sends each process's part of the active particles' values of
+    /// `fields` to every other, as `share` does for every particle: each
+    /// field the bytes of the first `n` particles' values, process k's part
+    /// the range `cut.of(k)` of `actives`.
+    pub(super) fn share_actives(
+        &mut self,
+        ranks: &dyn Ranks,
+        (cut, actives): (&Segments, &[usize]),
+        n: usize,
+        fields: &mut [&mut [u8]],
+    ) {
+        let started = Instant::now();
+        let mut packed: Vec<Vec<u8>> = fields
+            .iter()
+            .map(|field| {
+                let size = field.len() / n;
+                let value = |i: usize| &field[i * size..(i + 1) * size];
+                actives.iter().flat_map(|&i| value(i)).copied().collect()
+            })
+            .collect();
+        let mut views: Vec<&mut [u8]> = packed.iter_mut().map(Vec::as_mut_slice).collect();
+        let received = cut.share(ranks, &mut views);
+        for (field, packed) in fields.iter_mut().zip(&packed) {
+            let size = field.len() / n;
+            for (value, &i) in packed.chunks_exact(size).zip(actives) {
+                field[i * size..(i + 1) * size].copy_from_slice(value);
+            }
+        }
+        self.book(started, received);
+    }
+
+    /// Books an exchange begun at `started` that received `received` bytes.
+    fn book(&mut self, started: Instant, received: usize) {
         let report = &mut self.report;
         report.bytes_received += received as u64;
         report.exchanges += 1;
@@ -92,11 +128,31 @@ impl Decomposition {
 }
 
 impl<const D: usize, E: Effect> Solver<D, E> {
-    /// Whether this evaluation's pair passes are shared among processes:
-    /// on one global step, with more than one process. Individual steps
-    /// evaluate their active particles on every process.
+    /// Whether this evaluation's pair passes are shared among processes by
+    /// segments: on one global step, with more than one process. Individual
+    /// steps share each tick's active particles instead (`active_cut`).
     pub(super) fn shared(&self) -> bool {
         self.config.ranks.size() > 1 && self.bins.is_none()
+    }
+
+    /// On individual steps shared among processes: the active particles
+    /// (`bins.actives`) cut into one range of them per process, balanced by
+    /// their rows' lengths in the whole list, which every process holds.
+    /// Each process evaluates its range in the pair passes and sends what
+    /// they gave to every other.
+    pub(super) fn active_cut(&self) -> Option<Segments> {
+        let bins = self
+            .bins
+            .as_ref()
+            .filter(|_| self.config.ranks.size() > 1)?;
+        let list = self
+            .neighbors
+            .as_ref()
+            .expect("built before the pair passes");
+        let work: Vec<u64> = (bins.actives.iter())
+            .map(|&i| list.candidates(i).len() as u64)
+            .collect();
+        Some(Segments::balanced(&work, self.config.ranks.size()))
     }
 
     /// The particles of the first `n` this process evaluates.
@@ -109,8 +165,9 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 
     /// Whether this process builds the neighbour-list rows of its own
-    /// segment alone: where every evaluation is shared (with global steps;
-    /// individual steps evaluate on every process, from the set-up's list on).
+    /// segment alone: where every evaluation is shared by segments (with
+    /// global steps; individual steps cut the active particles of each tick,
+    /// and every process holds the whole list, from the set-up's on).
     pub(super) fn rows_per_segment(&self) -> bool {
         self.shared() && self.config.time_step.mode == StepMode::Global
     }

@@ -10,7 +10,7 @@ use crate::effects::{Effect, Fault, Smoothing};
 use crate::kernel::SUPPORT;
 use crate::neighbor_list::NeighborList;
 use crate::particles::{Particles, CHUNK};
-use crate::ranks::{bytes_of, Ranks, Reduce};
+use crate::ranks::{bytes_of, Ranks, Reduce, Segments};
 use crate::space::Vector;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -59,6 +59,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     /// evaluation left it.
     fn density_sweep(&mut self, n: usize, t: Option<f64>) -> DensityStatus {
         let own = self.own(n);
+        let active_cut = self.active_cut();
         let list = self.neighbors.as_ref().expect("built before the densities");
         let (config, effects, density_rate) = (&self.config, &self.effects, &self.density_rate);
         let line = self.line.as_ref();
@@ -114,10 +115,14 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                     },
                 )
                 .reduce(DensityStatus::default, DensityStatus::merge);
-            return self.share_densities(n, status);
+            return self.share_densities(n, status, None);
         };
-        let solved: Vec<SolvedDensity<D>> = bins
-            .actives
+        // this process's active particles (all of them, unless shared)
+        let mine = match &active_cut {
+            Some(cut) => &bins.actives[cut.of(config.ranks.rank())],
+            None => &bins.actives[..],
+        };
+        let solved: Vec<SolvedDensity<D>> = mine
             .par_iter()
             .with_min_len(CHUNK)
             .map_init(Vec::new, |row, &i| {
@@ -130,7 +135,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             })
             .collect();
         let mut status = DensityStatus::default();
-        for (&i, solved) in bins.actives.iter().zip(solved) {
+        for (&i, solved) in mine.iter().zip(solved) {
             status = status.merge(solved.store((
                 &mut h[i],
                 &mut omega[i],
@@ -142,7 +147,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 &mut self.outgrown[i],
             )));
         }
-        status
+        self.share_densities(n, status, active_cut.as_ref())
     }
 
     /// Whether a mirror (of `mirror_sources`, after the first `n`) needs its
@@ -192,10 +197,16 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     }
 
     /// Where the pass is shared among processes: each process's solves
-    /// sent to every other (the force terms' kernels made again from the
-    /// h), and the status of the whole pass.
-    fn share_densities(&mut self, n: usize, status: DensityStatus) -> DensityStatus {
-        if !self.shared() {
+    /// (of its segment, or on individual steps of its part of the active
+    /// particles, `active_cut`) sent to every other (the force terms'
+    /// kernels made again from the h), and the status of the whole pass.
+    fn share_densities(
+        &mut self,
+        n: usize,
+        status: DensityStatus,
+        active_cut: Option<&Segments>,
+    ) -> DensityStatus {
+        if !self.shared() && active_cut.is_none() {
             return status;
         }
         let ranks = &*self.config.ranks;
@@ -204,22 +215,33 @@ impl<const D: usize, E: Effect> Solver<D, E> {
             .iter()
             .map(|terms| [terms.pressure, terms.volume])
             .collect();
-        self.decomposition.share(
-            ranks,
-            &mut [
-                bytes_of(&mut p.h, n),
-                bytes_of(&mut p.omega, n),
-                bytes_of(&mut p.rho, n),
-                bytes_of(&mut p.p, n),
-                bytes_of(&mut p.c, n),
-                bytes_of(&mut self.kernel_rho, n),
-                bytes_of(&mut self.outgrown, n),
-                bytes_of(&mut terms, n),
-            ],
-        );
+        let mut fields = [
+            bytes_of(&mut p.h, n),
+            bytes_of(&mut p.omega, n),
+            bytes_of(&mut p.rho, n),
+            bytes_of(&mut p.p, n),
+            bytes_of(&mut p.c, n),
+            bytes_of(&mut self.kernel_rho, n),
+            bytes_of(&mut self.outgrown, n),
+            bytes_of(&mut terms, n),
+        ];
+        let rank = ranks.rank();
+        let received: Vec<usize> = match (active_cut, &self.bins) {
+            (Some(cut), Some(bins)) => {
+                let decomposition = &mut self.decomposition;
+                decomposition.share_actives(ranks, (cut, &bins.actives), n, &mut fields);
+                let own = cut.of(rank);
+                let (before, after) = (&bins.actives[..own.start], &bins.actives[own.end..]);
+                before.iter().chain(after).copied().collect()
+            }
+            _ => {
+                self.decomposition.share(ranks, &mut fields);
+                let own = self.decomposition.segments.of(rank);
+                (0..n).filter(|i| !own.contains(i)).collect()
+            }
+        };
         let kernel = self.config.kernel;
-        let own = self.decomposition.segments.of(ranks.rank());
-        for i in (0..n).filter(|i| !own.contains(i)) {
+        for i in received {
             let [pressure, volume] = terms[i];
             self.force_terms[i] = ForceTerms {
                 kernel: kernel.at(p.h[i]),

@@ -5,7 +5,7 @@ use super::boundaries::source_of;
 use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
 use crate::neighbor_list::Neighbour;
-use crate::ranks::bytes_of;
+use crate::ranks::{bytes_of, Segments};
 use crate::space::Vector;
 use rayon::prelude::*;
 
@@ -14,9 +14,24 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     pub(super) fn compute_forces(&mut self, n: usize, mirror_sources: &[u32]) {
         let per_task = self.particles_per_task(n);
         let own = self.own(n);
+        let active_cut = self.active_cut();
+        // on individual steps shared among processes, this process's part
+        // of the active particles
+        let mine = active_cut
+            .as_ref()
+            .zip(self.bins.as_ref())
+            .map(|(cut, bins)| {
+                let mut mine = vec![false; n];
+                for &i in &bins.actives[cut.of(self.config.ranks.rank())] {
+                    mine[i] = true;
+                }
+                mine
+            });
         let list = self.neighbors.as_ref().expect("built with the densities");
         let (domain, effects, terms) = (&self.config.domain, &self.effects, &self.force_terms);
-        let active = self.bins.as_ref().map(|bins| &bins.active[..]);
+        let active = mine
+            .as_deref()
+            .or(self.bins.as_ref().map(|bins| &bins.active[..]));
         // each evaluated particle's sums start from zero in the pass, so
         // that a tick of individual steps clears only its own
         self.pair_sums.resize(n, E::PairSum::default());
@@ -125,28 +140,34 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 },
             );
         (self.particles.a, self.particles.dedt, self.particles.signal) = (a, dedt, signal);
-        self.share_forces(n);
+        self.share_forces(n, active_cut.as_ref());
         self.record_pair_sums();
     }
 
     /// Where the pass is shared among processes: each process's rates and
-    /// pair sums sent to every other.
-    fn share_forces(&mut self, n: usize) {
-        if !self.shared() {
-            return;
-        }
+    /// pair sums (of its segment, or on individual steps of its part of the
+    /// active particles, `active_cut`) sent to every other.
+    fn share_forces(&mut self, n: usize, active_cut: Option<&Segments>) {
+        let shared = self.shared();
         let p = &mut self.particles;
-        self.decomposition.share(
-            &*self.config.ranks,
-            &mut [
-                bytes_of(&mut p.a, n),
-                bytes_of(&mut p.dedt, n),
-                bytes_of(&mut p.signal, n),
-                bytes_of(&mut self.wall_acceleration, n),
-                bytes_of(&mut self.density_rate, n),
-                bytes_of(&mut self.pair_sums, n),
-            ],
-        );
+        let mut fields = [
+            bytes_of(&mut p.a, n),
+            bytes_of(&mut p.dedt, n),
+            bytes_of(&mut p.signal, n),
+            bytes_of(&mut self.wall_acceleration, n),
+            bytes_of(&mut self.density_rate, n),
+            bytes_of(&mut self.pair_sums, n),
+        ];
+        let ranks = &*self.config.ranks;
+        match (active_cut, &self.bins) {
+            (Some(cut), Some(bins)) => {
+                let actives = (cut, &bins.actives[..]);
+                self.decomposition
+                    .share_actives(ranks, actives, n, &mut fields);
+            }
+            _ if shared => self.decomposition.share(ranks, &mut fields),
+            _ => {}
+        }
     }
 
     /// Hands the effects the pair sums of the particles just evaluated.

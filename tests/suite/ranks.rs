@@ -80,6 +80,7 @@ struct SharedRun {
     /// The final snapshot, as CSV.
     csv: Vec<u8>,
     energy_error: f64,
+    steps: u64,
     /// How often each effect's code ran (summed over the processes).
     counters: BTreeMap<String, u64>,
     cut: DecompositionReport,
@@ -115,6 +116,7 @@ fn shared_run(scene: &Scene, size: usize) -> Vec<SharedRun> {
                     SharedRun {
                         csv,
                         energy_error: outcome.summary.energy_error,
+                        steps: outcome.summary.steps,
                         counters: outcome.summary.effects,
                         cut: decomposition,
                     }
@@ -195,10 +197,16 @@ fn a_spherical_blast_gives_the_same_bits_on_any_number_of_processes() {
 
 #[test]
 fn individual_steps_give_the_same_bits_on_any_number_of_processes() {
-    // evaluated on every process alike (only a global step's passes are cut)
-    same_bits_on_any_count(&scene("sedov_individual.toml", 2000));
-    // with walls: the whole list, the mirrors' rows in it, cut at the set-up
+    // each tick's active particles cut among the processes
+    let blast = scene("sedov_individual.toml", 2000);
+    same_bits_on_any_count(&blast);
+    // with walls: the whole list, the mirrors' rows in it
     let mut tube = scene("sod.toml", 400);
     tube.time_step.mode = StepMode::Individual;
     same_bits_on_any_count(&tube);
+    // the passes were shared: each tick's density sweep and force pass
+    // received the other process's results
+    for SharedRun { cut, steps, .. } in shared_run(&tube, 2) {
+        assert!(cut.exchanges >= 2 * steps, "{steps} ticks: {cut:?}");
+    }
 }
