@@ -10,7 +10,7 @@ use crate::gauges::SameModelFigures;
 use crate::io::{self, WriteError};
 use crate::report::page::{self, Published, Section, SummaryRow};
 use crate::report::ReportError;
-use crate::simulation::CODE_HASH;
+use crate::simulation::{case_store, CODE_HASH};
 use crate::study::{self, Progress, Study, StudyError, StudyOutcome, SweepOptions, Tier};
 use std::path::{Path, PathBuf};
 
@@ -137,26 +137,31 @@ pub fn sweep(study: &Study, options: &JobOptions) -> Result<(StudyOutcome, Publi
 }
 
 /// Runs the cases the study shares among processes (`[processes]`) as MPI
-/// jobs of this binary, `mpirun -np P study sweep STUDY --case ID`, one
-/// thread per process; each keeps its case in the study's folder, where
-/// the sweep then finds it (or finds it there already, and runs nothing).
-/// A build without MPI leaves them to the sweep, on one process.
+/// jobs of this binary, `mpirun -np P study sweep STUDY --case ID`, the
+/// machine's cores shared among the processes (or the job's threads each,
+/// where given); each keeps its case in the study's folder, where the sweep
+/// then finds it. A case kept there already is not run again, and a build
+/// without MPI leaves them to the sweep, on one process.
 fn run_shared_cases(study: &Study, options: &JobOptions) -> Result<(), JobError> {
     if !cfg!(feature = "mpi") {
         return Ok(());
     }
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let cases = study_folder(study).join("cases");
     for case in study.cases(options.tier) {
-        if case.processes < 2 {
+        let kept = || case_store::read_summary(&cases.join(&case.id), &case.scene).is_some();
+        if case.processes < 2 || kept() {
             continue;
         }
+        let threads = options.threads.unwrap_or((cores / case.processes).max(1));
         let mut command = std::process::Command::new("mpirun");
         command
-            .args(["-np", &case.processes.to_string()])
+            .args(["--oversubscribe", "-np", &case.processes.to_string()])
             .arg(options.exe)
             .arg("sweep")
             .arg(&study.file)
             .args(["--case", &case.id, &format!("--{}", options.tier.name())])
-            .args(["--threads", "1"]);
+            .args(["--threads", &threads.to_string()]);
         if !options.vtk {
             command.arg("--no-vtk");
         }

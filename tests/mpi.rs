@@ -363,18 +363,29 @@ fn a_sweep_runs_the_cases_its_study_shares_as_mpi_jobs() {
     };
     assert_eq!(processes("cubic-400"), None);
     assert_eq!(processes("cubic-800"), Some(2));
-    // without mpirun, the sweep names the study, the key and the case
+    let without_mpirun = |dir: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_study"))
+            .args(["sweep", dir.join("shared.study.toml").to_str().unwrap()])
+            .args(["--quick", "--no-vtk"])
+            .current_dir(dir)
+            .env("PATH", dir)
+            .output()
+            .unwrap()
+    };
+    // a kept case is not run again: the sweep needs no mpirun
+    let again = without_mpirun(many.path());
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    // a case to run without mpirun: the sweep names the study, the key and the case
     let elsewhere = tempfile::tempdir().unwrap();
-    let shared = write_study(
+    write_study(
         elsewhere.path(),
         "[processes]\nfrom_particles = 800\ncount = 2\n",
     );
-    let output = Command::new(env!("CARGO_BIN_EXE_study"))
-        .args(["sweep", shared.to_str().unwrap(), "--quick", "--no-vtk"])
-        .current_dir(elsewhere.path())
-        .env("PATH", elsewhere.path())
-        .output()
-        .unwrap();
+    let output = without_mpirun(elsewhere.path());
     assert!(!output.status.success());
     let message = String::from_utf8_lossy(&output.stderr);
     assert!(

@@ -112,7 +112,10 @@ pub fn over_processes(
 /// T_replicated the work each process does for every particle (the list's
 /// grid, the leapfrog: the form as it is holds every particle on every
 /// process); T_exchange the results each receives of the others' segments,
-/// over the assumed interconnect.
+/// over the assumed interconnect, and a latency per level of each
+/// all-gather's tree. The halo form shares all the work, T(1) / P, and
+/// receives the halo's results in 26 messages an exchange, with one
+/// reduction (the time step) a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScalingModel {
     /// The particles measured.
@@ -184,9 +187,9 @@ impl ScalingModel {
                 let own = particles / p;
                 // a cube's six faces, `halo_layers` deep
                 let halo = 6.0 * self.halo_layers * own.powf(2.0 / 3.0);
-                let exchange = self.bytes_per_particle * halo / NETWORK_BYTES_PER_SECOND
-                    + HALO_MESSAGES * NETWORK_LATENCY;
-                per_particle * own + self.exchanges_per_step * exchange + levels * NETWORK_LATENCY
+                let received = self.bytes_per_particle * halo / NETWORK_BYTES_PER_SECOND;
+                let messages = self.exchanges_per_step * HALO_MESSAGES * NETWORK_LATENCY;
+                per_particle * own + received + messages + levels * NETWORK_LATENCY
             }
         }
     }
@@ -250,7 +253,7 @@ mod tests {
         }
         let replicated = model.half_efficiency_at(|p| model.strong_efficiency(Form::Replicated, p));
         let halo = model.half_efficiency_at(|p| model.strong_efficiency(Form::Halo, p));
-        // T_rep = 0.2 s against T_pairs / P: below one half past P = 9
+        // 1.8 + 0.2 P + 0.0218 (P − 1) > 4: below one half past P = 10
         assert_eq!(replicated, Some(16));
         assert!(halo.is_none_or(|p| p > 16), "{halo:?}");
         // one process's weak scaling is its own run

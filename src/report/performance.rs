@@ -118,10 +118,11 @@ pub fn processes_section(page: &mut String, runs: &[ProcessesRun]) {
          + T_replicated + T_exchange, with T_pairs = {:.3} s and T_replicated = {:.3} s (every \
          process's work on every particle) per step at {} particles, {:.0} B received per step \
          per particle of the others' segments in {:.1} exchanges, over an interconnect of {} GB/s \
-         and {} µs a message (100 Gb/s InfiniBand EDR), a latency per level of the reductions' \
-         tree. The halo form (each process holding a cube of its own particles and the {:.1} \
-         layers beyond each face its rows name, 26 messages an exchange) is what the code does \
-         not do yet. Efficiency T(1) / (P T(P)) sharing N (strong), T(1) / T(P) at N per \
+         and {} µs a message (100 Gb/s InfiniBand EDR), a latency per level of each exchange's \
+         tree. The halo form, which the code does not do yet: each process holds a cube of its \
+         own particles and does all their work, T(1) / P, and receives the results of the {:.1} \
+         layers beyond each face its rows name, in 26 messages an exchange, with one reduction \
+         (the time step) a step. Efficiency T(1) / (P T(P)) sharing N (strong), T(1) / T(P) at N per \
          process (weak):\n",
         model.pairs_seconds,
         model.replicated_seconds,

@@ -1,6 +1,7 @@
 //! The run's particles shared among processes (`crate::ranks`): each
 //! evaluates the pair passes of its own segment, cut in the particles'
-//! order and balanced by the pairs each particle interacts with.
+//! order and balanced by the pairs each particle interacts with, or on
+//! individual time steps its part of each tick's active particles.
 
 use super::{evaluation_of, Solver, StepMode};
 use crate::effects::Effect;
@@ -29,7 +30,8 @@ pub struct DecompositionReport {
     /// The times the particles were cut anew.
     pub rebalances: u64,
     /// The largest segment's pairs over the mean segment's, at the latest
-    /// neighbour-list build (after re-cutting, if it re-cut).
+    /// neighbour-list build on global steps (after re-cutting, if it
+    /// re-cut); on individual steps, the set-up's.
     pub imbalance: f64,
     /// The largest such imbalance the run stepped with.
     pub worst_imbalance: f64,
@@ -42,8 +44,9 @@ pub struct DecompositionReport {
     /// The passes' results this process received from the others.
     pub bytes_received: u64,
     /// The exchanges: one per density sweep and one per force pass (their
-    /// results), one per neighbour-list build (its rows' lengths), and one
-    /// per evaluation whose effects share the fields they advance.
+    /// results), one per neighbour-list build on global steps (its rows'
+    /// lengths), and one per evaluation whose effects share the fields they
+    /// advance.
     pub exchanges: u64,
     /// The seconds this process spent in them, waiting for the slowest
     /// segment included.
@@ -111,7 +114,8 @@ impl Decomposition {
         let received = cut.share(ranks, &mut views);
         for (field, packed) in fields.iter_mut().zip(&packed) {
             let size = field.len() / n;
-            for (value, &i) in packed.chunks_exact(size).zip(actives) {
+            // a field of no bytes (an effect set without pair sums) has nothing to scatter
+            for (value, &i) in packed.chunks_exact(size.max(1)).zip(actives) {
                 field[i * size..(i + 1) * size].copy_from_slice(value);
             }
         }
