@@ -112,7 +112,34 @@ impl<const D: usize> CellGrid<D> {
         radius: f64,
         found: impl FnMut(usize, &Vector<D>, f64),
     ) {
-        self.for_each_within_cells(positions, domain, (center, radius), |_| true, found);
+        let position = |_, j: usize| positions[j];
+        self.for_each_within_cells(position, domain, (center, radius), |_| true, found);
+    }
+
+    /// The particles in the grid's order: cell by cell, each cell's in
+    /// index order.
+    pub fn order(&self) -> &[u32] {
+        &self.sorted
+    }
+
+    /// The positions of the particles in the grid's order (`order`), for
+    /// `for_each_within_laid_out`.
+    pub fn laid_out(&self, positions: &[Vector<D>]) -> Vec<Vector<D>> {
+        self.sorted.iter().map(|&j| positions[j as usize]).collect()
+    }
+
+    /// `for_each_within`, reading the positions from `laid_out` (of
+    /// `laid_out`): the same particles in the same order, each cell's from
+    /// one run of memory rather than from wherever their indices put them.
+    pub fn for_each_within_laid_out(
+        &self,
+        laid_out: &[Vector<D>],
+        domain: &Domain<D>,
+        (center, radius): (&Vector<D>, f64),
+        found: impl FnMut(usize, &Vector<D>, f64),
+    ) {
+        let position = |slot: usize, _| laid_out[slot];
+        self.for_each_within_cells(position, domain, (center, radius), |_| true, found);
     }
 
     /// `for_each_within`, among the particles of the cells marked in
@@ -125,12 +152,15 @@ impl<const D: usize> CellGrid<D> {
         cells: &[bool],
         found: impl FnMut(usize, &Vector<D>, f64),
     ) {
-        self.for_each_within_cells(positions, domain, (center, radius), |c| cells[c], found);
+        let position = |_, j: usize| positions[j];
+        self.for_each_within_cells(position, domain, (center, radius), |c| cells[c], found);
     }
 
+    /// The search itself, over the cells `searched` marks, reading
+    /// particle j's position as `position(slot, j)` (its slot in `sorted`).
     fn for_each_within_cells(
         &self,
-        positions: &[Vector<D>],
+        position: impl Fn(usize, usize) -> Vector<D>,
         domain: &Domain<D>,
         (center, radius): (&Vector<D>, f64),
         searched: impl Fn(usize) -> bool,
@@ -141,10 +171,9 @@ impl<const D: usize> CellGrid<D> {
             if !searched(cell) {
                 return;
             }
-            let members =
-                &self.sorted[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize];
-            for &j in members {
-                let d = domain.separation(center, &positions[j as usize]);
+            let slots = self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize;
+            for (slot, &j) in slots.clone().zip(&self.sorted[slots]) {
+                let d = domain.separation(center, &position(slot, j as usize));
                 let r2 = d.norm_squared();
                 if r2 < radius2 {
                     found(j as usize, &d, r2.sqrt());

@@ -127,12 +127,17 @@ pub fn relax<const D: usize>(
     let mut iteration = 0;
     loop {
         let grid = CellGrid::build(&points, &domain, SUPPORT * h);
-        let (shifts, noise): (Vec<Vector<D>>, Vec<f64>) = (0..count)
+        // the points visited cell by cell, their neighbours read from runs
+        // of memory: the same sums, without a cache miss per neighbour
+        let laid_out = grid.laid_out(&points);
+        let measured: Vec<(Vector<D>, f64)> = (grid.order(), &laid_out)
             .into_par_iter()
-            .map(|i| {
+            .map(|(&i, x)| {
+                let i = i as usize;
                 let mut concentration = volume * kernel.value(0.0);
                 let mut gradient = Vector::zero();
-                grid.for_each_within(&points, &domain, &points[i], SUPPORT * h, |j, d, r| {
+                let search = (x, SUPPORT * h);
+                grid.for_each_within_laid_out(&laid_out, &domain, search, |j, d, r| {
                     if j != i && r > 0.0 {
                         let (value, derivative) = kernel.value_and_derivative(r);
                         concentration += volume * value;
@@ -146,7 +151,12 @@ pub fn relax<const D: usize>(
                 }
                 (shift, (concentration - 1.0).powi(2))
             })
-            .unzip();
+            .collect();
+        let mut shifts = vec![Vector::zero(); count];
+        let mut noise = vec![0.0; count];
+        for (&i, (shift, squared)) in grid.order().iter().zip(measured) {
+            (shifts[i as usize], noise[i as usize]) = (shift, squared);
+        }
         let rms = (noise.iter().sum::<f64>() / count as f64).sqrt();
         let converged = rms < NOISE_TARGET && iteration > 0;
         if converged || iteration == MAX_ITERATIONS {
