@@ -3,10 +3,12 @@
 //! order and balanced by the pairs each particle interacts with, or on
 //! individual time steps its part of each tick's active particles.
 
+use super::time_bins::TimeBins;
 use super::{evaluation_of, Solver, StepMode};
 use crate::effects::Effect;
 use crate::ranks::{bytes_of, Ranks, Reduce, Segments};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::ops::Range;
 use std::time::Instant;
 
@@ -281,4 +283,22 @@ impl<const D: usize, E: Effect> Solver<D, E> {
     pub fn decomposition(&self) -> Option<DecompositionReport> {
         (self.config.ranks.size() > 1).then(|| self.decomposition.report.clone())
     }
+}
+
+/// Which of the first `n` particles this process evaluates on individual
+/// steps (`bins`): the active ones, or where they are shared among
+/// processes (`active_cut`), its (`rank`'s) part of them.
+pub(super) fn evaluated_here<'a>(
+    bins: &'a TimeBins,
+    n: usize,
+    (active_cut, rank): (Option<&Segments>, usize),
+) -> Cow<'a, [bool]> {
+    let Some(cut) = active_cut else {
+        return Cow::Borrowed(&bins.active);
+    };
+    let mut mine = vec![false; n];
+    for &i in &bins.actives[cut.of(rank)] {
+        mine[i] = true;
+    }
+    Cow::Owned(mine)
 }

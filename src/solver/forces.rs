@@ -2,6 +2,7 @@
 //! SPH, each pair's pressure terms and whatever the effects add to them.
 
 use super::boundaries::source_of;
+use super::decomposition::evaluated_here;
 use super::{evaluates, ForceTerms, Solver};
 use crate::effects::{Effect, Pair, PairForce};
 use crate::neighbor_list::Neighbour;
@@ -15,25 +16,11 @@ impl<const D: usize, E: Effect> Solver<D, E> {
         let per_task = self.particles_per_task(n);
         let own = self.own(n);
         let active_cut = self.active_cut();
-        // on individual steps shared among processes, this process's part
-        // of the active particles
-        let mine = active_cut
-            .as_ref()
-            .zip(self.bins.as_ref())
-            .map(|(cut, bins)| {
-                let mut mine = vec![false; n];
-                for &i in &bins.actives[cut.of(self.config.ranks.rank())] {
-                    mine[i] = true;
-                }
-                mine
-            });
+        let cut = (active_cut.as_ref(), self.config.ranks.rank());
+        let evaluated = (self.bins.as_ref()).map(|bins| evaluated_here(bins, n, cut));
         let list = self.neighbors.as_ref().expect("built with the densities");
         let (domain, effects, terms) = (&self.config.domain, &self.effects, &self.force_terms);
-        let active = mine
-            .as_deref()
-            .or(self.bins.as_ref().map(|bins| &bins.active[..]));
-        // each evaluated particle's sums start from zero in the pass, so
-        // that a tick of individual steps clears only its own
+        // each evaluated particle's sums start from zero in the pass (a tick clears its own)
         self.pair_sums.resize(n, E::PairSum::default());
         self.wall_acceleration.resize(n, Vector::zero());
         // The rates being computed are taken out of the particles while the
@@ -63,7 +50,7 @@ impl<const D: usize, E: Effect> Solver<D, E> {
                 Vec::new,
                 |row, (k, (a_i, dedt_i, signal_i, sum, wall_i, density_rate_i))| {
                     let i = own.start + k;
-                    if !evaluates(active, i) {
+                    if !evaluates(evaluated.as_deref(), i) {
                         return;
                     }
                     *sum = E::PairSum::default();
